@@ -1,0 +1,1 @@
+"""The DSL grammar, installed as ``mtdra.grammar`` (the source folder is ``grammar/``)."""

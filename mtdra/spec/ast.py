@@ -1,0 +1,255 @@
+"""The abstract syntax of mtdra specifications.
+
+Nodes are frozen, slotted dataclasses. Source spans are kept on every node but do not take part
+in equality, so ``parse(print(tree)) == tree`` compares structure only.
+
+Two layers use these classes:
+
+* the **surface** tree, as parsed: it may contain array indexing (``Index``), bounded
+  quantifiers (``Quantifier``), tuples, references to ``define`` macros and the temporal
+  operators ``G``, ``F``, ``U``;
+* the **core** formulas of a checked ``GR1Spec`` (see ``mtdra.spec.gr1spec``): only
+  ``BoolConst``, ``IntConst``, ``Name`` (a scalar variable; array elements are flattened to
+  names such as ``a[2][3]``), ``Next``, ``Not``, ``Binary``, ``Compare`` and ``Arith``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import Enum
+from typing import Union
+
+from mtdra.errors import Span
+
+
+class BinOp(Enum):
+    """Boolean connectives, from the loosest to the tightest."""
+
+    IFF = "<->"
+    IMPLIES = "->"
+    OR = "|"
+    AND = "&"
+
+
+class CmpOp(Enum):
+    EQ = "="
+    NE = "!="
+    LT = "<"
+    LE = "<="
+    GT = ">"
+    GE = ">="
+
+
+class ArithOp(Enum):
+    ADD = "+"
+    SUB = "-"
+
+
+class TempOp(Enum):
+    """Unary temporal operators. ``X`` (next) has its own node, ``Next``."""
+
+    ALWAYS = "G"
+    EVENTUALLY = "F"
+
+
+class QuantKind(Enum):
+    FORALL = "forall"
+    EXISTS = "exists"
+
+
+class Owner(Enum):
+    ENV = "env"
+    SYS = "sys"
+
+
+class Side(Enum):
+    ASSUME = "assume"
+    GUARANTEE = "guarantee"
+
+
+def _span() -> Span | None:
+    return field(default=None, compare=False, repr=False)  # type: ignore[return-value]
+
+
+@dataclass(frozen=True, slots=True)
+class BoolConst:
+    value: bool
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True, slots=True)
+class IntConst:
+    value: int
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True, slots=True)
+class Name:
+    """A variable, a define or a quantified index; in core formulas always a scalar variable."""
+
+    name: str
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True, slots=True)
+class Index:
+    """An array element ``base[i][j]``; indices are compile-time integer expressions."""
+
+    base: Name
+    indices: tuple[Expr, ...]
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True, slots=True)
+class Next:
+    """The next-step value of a formula or term: ``x'``, ``X f``, ``next(f)``, ``◯f``."""
+
+    arg: Expr
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True, slots=True)
+class Not:
+    arg: Expr
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True, slots=True)
+class Binary:
+    op: BinOp
+    left: Expr
+    right: Expr
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True, slots=True)
+class Compare:
+    op: CmpOp
+    left: Expr
+    right: Expr
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True, slots=True)
+class Arith:
+    op: ArithOp
+    left: Expr
+    right: Expr
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True, slots=True)
+class Temporal:
+    op: TempOp
+    arg: Expr
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True, slots=True)
+class Until:
+    left: Expr
+    right: Expr
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True, slots=True)
+class Tuple:
+    """``(e1, e2, ...)``, allowed only on both sides of ``=`` and ``!=``."""
+
+    items: tuple[Expr, ...]
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True, slots=True)
+class Binder:
+    """``i in lo..hi`` inside a quantifier."""
+
+    name: str
+    lo: Expr
+    hi: Expr
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True, slots=True)
+class Quantifier:
+    """``forall i in 1..6, j in 1..8 if guard: body``, expanded when the spec is checked."""
+
+    kind: QuantKind
+    binders: tuple[Binder, ...]
+    guard: Expr | None
+    body: Expr
+    span: Span | None = _span()
+
+
+Expr = Union[
+    BoolConst, IntConst, Name, Index, Next, Not, Binary, Compare, Arith, Temporal, Until, Tuple,
+    Quantifier,
+]
+
+
+@dataclass(frozen=True, slots=True)
+class BoolType:
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True, slots=True)
+class IntType:
+    lo: int
+    hi: int
+    span: Span | None = _span()
+
+
+VarType = Union[BoolType, IntType]
+
+
+@dataclass(frozen=True, slots=True)
+class Dim:
+    """One array dimension ``[lo..hi]``."""
+
+    lo: int
+    hi: int
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True, slots=True)
+class Declarator:
+    name: str
+    dims: tuple[Dim, ...] = ()
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True, slots=True)
+class VarDecl:
+    """``env a, b : bool`` or ``sys p[1..3] : 0..47``; ``type`` is None when left out (bool)."""
+
+    owner: Owner
+    names: tuple[Declarator, ...]
+    type: VarType | None
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True, slots=True)
+class Define:
+    name: str
+    body: Expr
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True, slots=True)
+class Part:
+    """``assume [name:] formula`` or ``guarantee [name:] formula``."""
+
+    side: Side
+    name: str | None
+    formula: Expr
+    span: Span | None = _span()
+
+
+Statement = Union[VarDecl, Define, Part]
+
+
+@dataclass(frozen=True, slots=True)
+class Spec:
+    name: str | None
+    statements: tuple[Statement, ...]
+    span: Span | None = _span()
