@@ -1,0 +1,44 @@
+"""The specification language: parse, check, print.
+
+``parse_spec(text, filename)`` and ``load_spec(path)`` return the checked ``GR1Spec`` or raise
+``SpecError``; ``parse_text`` returns the surface AST only.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from mtdra.errors import InputError, SpecError
+from mtdra.spec.check import Checked, check_spec
+from mtdra.spec.gr1spec import GR1Part, GR1Spec, InitMode, Kind, Semantics, Variable
+from mtdra.spec.parser import parse_text
+from mtdra.spec.printer import print_expr, print_spec
+
+__all__ = [
+    "Checked", "GR1Part", "GR1Spec", "InitMode", "Kind", "Semantics", "SpecError", "Variable",
+    "check_text", "load_spec", "parse_spec", "parse_text", "print_expr", "print_spec",
+    "read_source",
+]
+
+
+def check_text(text: str, filename: str | None = None) -> Checked:
+    """Parse and check; the result also lists the rewrites the checker made."""
+    return check_spec(parse_text(text, filename), text, filename)
+
+
+def parse_spec(text: str, filename: str | None = None) -> GR1Spec:
+    """Parse and check specification text."""
+    return check_text(text, filename).spec
+
+
+def read_source(path: str | Path) -> str:
+    """Read a spec file as UTF-8; a missing or unreadable file is an ``InputError``."""
+    try:
+        return Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as error:
+        raise InputError(f"cannot read {path}: {error}") from None
+
+
+def load_spec(path: str | Path) -> GR1Spec:
+    """Read and check a spec file."""
+    return parse_spec(read_source(path), str(path))

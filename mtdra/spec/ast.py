@@ -17,7 +17,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from enum import Enum
-from typing import Union
 
 from mtdra.errors import Span
 
@@ -67,20 +66,16 @@ class Side(Enum):
     GUARANTEE = "guarantee"
 
 
-def _span() -> Span | None:
-    return field(default=None, compare=False, repr=False)  # type: ignore[return-value]
-
-
 @dataclass(frozen=True, slots=True)
 class BoolConst:
     value: bool
-    span: Span | None = _span()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
 class IntConst:
     value: int
-    span: Span | None = _span()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
@@ -88,7 +83,7 @@ class Name:
     """A variable, a define or a quantified index; in core formulas always a scalar variable."""
 
     name: str
-    span: Span | None = _span()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
@@ -97,7 +92,7 @@ class Index:
 
     base: Name
     indices: tuple[Expr, ...]
-    span: Span | None = _span()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
@@ -105,13 +100,13 @@ class Next:
     """The next-step value of a formula or term: ``x'``, ``X f``, ``next(f)``, ``◯f``."""
 
     arg: Expr
-    span: Span | None = _span()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
 class Not:
     arg: Expr
-    span: Span | None = _span()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
@@ -119,7 +114,7 @@ class Binary:
     op: BinOp
     left: Expr
     right: Expr
-    span: Span | None = _span()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
@@ -127,7 +122,7 @@ class Compare:
     op: CmpOp
     left: Expr
     right: Expr
-    span: Span | None = _span()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
@@ -135,21 +130,21 @@ class Arith:
     op: ArithOp
     left: Expr
     right: Expr
-    span: Span | None = _span()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
 class Temporal:
     op: TempOp
     arg: Expr
-    span: Span | None = _span()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
 class Until:
     left: Expr
     right: Expr
-    span: Span | None = _span()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
@@ -157,7 +152,7 @@ class Tuple:
     """``(e1, e2, ...)``, allowed only on both sides of ``=`` and ``!=``."""
 
     items: tuple[Expr, ...]
-    span: Span | None = _span()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
@@ -167,7 +162,7 @@ class Binder:
     name: str
     lo: Expr
     hi: Expr
-    span: Span | None = _span()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
@@ -178,28 +173,28 @@ class Quantifier:
     binders: tuple[Binder, ...]
     guard: Expr | None
     body: Expr
-    span: Span | None = _span()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
-Expr = Union[
-    BoolConst, IntConst, Name, Index, Next, Not, Binary, Compare, Arith, Temporal, Until, Tuple,
-    Quantifier,
-]
+Expr = (
+    BoolConst | IntConst | Name | Index | Next | Not | Binary | Compare | Arith | Temporal | Until
+    | Tuple | Quantifier
+)
 
 
 @dataclass(frozen=True, slots=True)
 class BoolType:
-    span: Span | None = _span()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
 class IntType:
     lo: int
     hi: int
-    span: Span | None = _span()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
-VarType = Union[BoolType, IntType]
+VarType = BoolType | IntType
 
 
 @dataclass(frozen=True, slots=True)
@@ -208,14 +203,14 @@ class Dim:
 
     lo: int
     hi: int
-    span: Span | None = _span()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
 class Declarator:
     name: str
     dims: tuple[Dim, ...] = ()
-    span: Span | None = _span()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
@@ -225,14 +220,14 @@ class VarDecl:
     owner: Owner
     names: tuple[Declarator, ...]
     type: VarType | None
-    span: Span | None = _span()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
 class Define:
     name: str
     body: Expr
-    span: Span | None = _span()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
@@ -242,14 +237,14 @@ class Part:
     side: Side
     name: str | None
     formula: Expr
-    span: Span | None = _span()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
-Statement = Union[VarDecl, Define, Part]
+Statement = VarDecl | Define | Part
 
 
 @dataclass(frozen=True, slots=True)
 class Spec:
     name: str | None
     statements: tuple[Statement, ...]
-    span: Span | None = _span()
+    span: Span | None = field(default=None, compare=False, repr=False)

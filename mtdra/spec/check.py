@@ -1,0 +1,416 @@
+"""Surface AST → checked ``GR1Spec``.
+
+Checks, each reported as ``SpecError`` with the position of the offending text: duplicate
+names, empty ranges, ``define`` cycles, undeclared names (with a did-you-mean), type errors
+(boolean against integer), literals outside a variable's domain, nested ``next``, and the
+GR(1) shape of every part. Then each assume/guarantee is split at its top-level ``&`` and each
+conjunct classified:
+
+* init — no temporal operator and no next;
+* safety — ``G φ`` with φ free of temporal operators (next allowed, not nested);
+* liveness — ``G F φ`` with the same condition on φ;
+* nested reachability (guarantees only) — ``F(p1 & F(p2 & … F pn))`` with state predicates
+  ``pk`` (the paper's Eq. 17). It is rewritten into GR(1) with a system memory variable
+  ``<part>_stage : 0..n`` that counts how many of ``p1 … pn`` have been met, in order, before
+  the current step: init ``stage = 0``; safety ``stage' = stage + (number of consecutive
+  p's true now, starting at p_{stage+1})``; liveness ``G F stage = n``. The counter only reads
+  current values, so the rewrite is valid under Moore semantics too.
+
+Ownership rules follow Slugs (see shared gr1-semantics): an init assumption reads environment
+variables only; a safety assumption may read everything now but only environment variables
+next; guarantees and liveness assumptions may read anything.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass
+from typing import assert_never
+
+from mtdra.errors import Span, SpecError
+from mtdra.spec import ast
+from mtdra.spec.expand import ArrayInfo, Expander, element_name
+from mtdra.spec.gr1spec import GR1Part, GR1Spec, Kind, Variable
+
+ALLOWED_FORMS = ("allowed forms: an init formula (no temporal operator), G φ, G F φ, and for "
+                 "guarantees F(p1 & F(p2 & ... F pn)); φ may use next, not nested")
+
+
+@dataclass(frozen=True, slots=True)
+class Checked:
+    """The result of checking: the GR(1) spec and the rewrites done on the way."""
+
+    spec: GR1Spec
+    rewrites: tuple[str, ...]
+
+
+def check_spec(tree: ast.Spec, source: str = "", filename: str | None = None) -> Checked:
+    """Check a parsed spec; raise ``SpecError`` (located in ``filename``) on the first error."""
+    try:
+        return _Checker(tree, source, filename).run()
+    except SpecError as error:
+        raise error.located(filename, source) from None
+
+
+class _Checker:
+    def __init__(self, tree: ast.Spec, source: str, filename: str | None) -> None:
+        self.tree = tree
+        self.source = source
+        self.filename = filename
+        self.variables: list[Variable] = []
+        self.scalars: dict[str, bool] = {}
+        self.arrays: dict[str, ArrayInfo] = {}
+        self.defines: dict[str, ast.Define] = {}
+        self.declared_at: dict[str, Span | None] = {}
+        self.rewrites: list[str] = []
+
+    def run(self) -> Checked:
+        for stmt in self.tree.statements:
+            match stmt:
+                case ast.VarDecl():
+                    self.declare(stmt)
+                case ast.Define():
+                    self.claim(stmt.name, stmt.span)
+                    self.defines[stmt.name] = stmt
+                case ast.Part():
+                    pass
+                case _:
+                    assert_never(stmt)
+        self.check_define_cycles()
+        expander = Expander(self.scalars, self.arrays, self.defines)
+        for define in self.defines.values():
+            # Expanding once reports undeclared names at the define itself.
+            expander.expand(define.body, {})
+        parts: list[GR1Part] = []
+        counter = {ast.Side.ASSUME: 0, ast.Side.GUARANTEE: 0}
+        for stmt in self.tree.statements:
+            if isinstance(stmt, ast.Part):
+                counter[stmt.side] += 1
+                parts.extend(self.part(stmt, expander, counter[stmt.side]))
+        spec = GR1Spec(self.tree.name, tuple(self.variables), tuple(parts), self.source,
+                       self.filename)
+        return Checked(spec, tuple(self.rewrites))
+
+    # -- declarations --------------------------------------------------------------------------
+
+    def claim(self, name: str, span: Span | None) -> None:
+        if name in self.declared_at:
+            first = self.declared_at[name]
+            where = f" (first declared on line {first.line})" if first else ""
+            raise SpecError(f"'{name}' is declared twice{where}", span)
+        self.declared_at[name] = span
+
+    def declare(self, decl: ast.VarDecl) -> None:
+        match decl.type:
+            case None | ast.BoolType():
+                is_bool, lo, hi = True, 0, 1
+            case ast.IntType(lo=lo, hi=hi):
+                is_bool = False
+                if lo > hi:
+                    raise SpecError(f"empty range {lo}..{hi}", decl.type.span)
+            case _:
+                assert_never(decl.type)
+        for d in decl.names:
+            self.claim(d.name, d.span)
+            for dim in d.dims:
+                if dim.lo > dim.hi:
+                    raise SpecError(f"empty array dimension {dim.lo}..{dim.hi}", dim.span)
+            if d.dims:
+                self.arrays[d.name] = ArrayInfo(d.dims, is_bool)
+            for indices in _index_tuples(d.dims):
+                name = element_name(d.name, indices)
+                self.scalars[name] = is_bool
+                self.variables.append(Variable(name, decl.owner, lo, hi, is_bool))
+
+    def check_define_cycles(self) -> None:
+        state: dict[str, int] = {}  # 1 = on the current path, 2 = done
+
+        def visit(name: str, path: list[str]) -> None:
+            state[name] = 1
+            for used in _names(self.defines[name].body):
+                if used not in self.defines:
+                    continue
+                if state.get(used) == 1:
+                    cycle = " -> ".join([*path[path.index(used):], used])
+                    raise SpecError(f"define cycle: {cycle}", self.defines[used].span)
+                if used not in state:
+                    visit(used, [*path, used])
+            state[name] = 2
+
+        for name in self.defines:
+            if name not in state:
+                visit(name, [name])
+
+    # -- parts ---------------------------------------------------------------------------------
+
+    def part(self, part: ast.Part, expander: Expander, number: int) -> list[GR1Part]:
+        """Classify the conjuncts of one statement.
+
+        Init and safety conjuncts of one statement are joined again into one part each (their
+        conjunction means the same); liveness conjuncts stay separate, since G F a & G F b is
+        not G F (a & b).
+        """
+        formula = expander.expand(part.formula, {})
+        classified: list[GR1Part] = []
+        for conjunct in _conjuncts(formula):
+            classified.extend(self.classify(part, conjunct, number))
+        results: list[GR1Part] = []
+        for p in classified:
+            joinable = p.kind is not Kind.LIVENESS and p.note is None
+            twin = next((q for q in results if q.kind is p.kind and q.note is None), None)
+            if joinable and twin is not None:
+                joined = ast.Binary(ast.BinOp.AND, twin.formula, p.formula, part.span)
+                results[results.index(twin)] = GR1Part(p.side, p.kind, p.name, joined,
+                                                       part.span)
+            else:
+                results.append(p)
+        return results
+
+    def classify(self, part: ast.Part, f: ast.Expr, number: int) -> list[GR1Part]:
+        side = part.side
+        match f:
+            case ast.Temporal(op=ast.TempOp.ALWAYS, arg=ast.Temporal(op=ast.TempOp.EVENTUALLY,
+                                                                     arg=body)):
+                self.plain(body, allow_next=True)
+                self.owner_rules(side, Kind.LIVENESS, body)
+                return [GR1Part(side, Kind.LIVENESS, part.name, body, f.span)]
+            case ast.Temporal(op=ast.TempOp.ALWAYS, arg=body):
+                self.plain(body, allow_next=True)
+                self.owner_rules(side, Kind.SAFETY, body)
+                return [GR1Part(side, Kind.SAFETY, part.name, body, f.span)]
+            case ast.Temporal(op=ast.TempOp.EVENTUALLY):
+                stages = self.reach_chain(f)
+                if stages is None:
+                    raise SpecError("this formula is not GR(1): F must be G F φ or a nested "
+                                    "reachability F(p1 & F(p2 & ... F pn))", f.span,
+                                    hint=ALLOWED_FORMS)
+                if side is ast.Side.ASSUME:
+                    raise SpecError("nested reachability is allowed in guarantees only; write "
+                                    "the assumption as G F φ", f.span, hint=ALLOWED_FORMS)
+                return self.rewrite_reach(part, stages, f, number)
+            case _:
+                self.plain(f, allow_next=False, context="an init formula")
+                self.owner_rules(side, Kind.INIT, f)
+                return [GR1Part(side, Kind.INIT, part.name, f, f.span)]
+
+    def plain(self, f: ast.Expr, *, allow_next: bool, context: str = "") -> None:
+        """Check that ``f`` is free of temporal operators, and its types and literals."""
+        for node, under_next in _walk(f):
+            match node:
+                case ast.Temporal() | ast.Until():
+                    op = "U" if isinstance(node, ast.Until) else node.op.value
+                    raise SpecError(f"temporal operator '{op}' not allowed here: this formula "
+                                    "is not GR(1)", node.span, hint=ALLOWED_FORMS)
+                case ast.Next():
+                    if not allow_next:
+                        raise SpecError(f"next is not allowed in {context or 'this formula'}",
+                                        node.span, hint="init parts read current values only")
+                    if under_next:
+                        raise SpecError("next may not be nested", node.span)
+                case _:
+                    pass
+        self.type_of(f, expect_bool=True)
+
+    def type_of(self, e: ast.Expr, *, expect_bool: bool | None = None) -> bool:
+        """Return True for a boolean expression, False for an integer one; check literals."""
+        result: bool
+        match e:
+            case ast.BoolConst():
+                result = True
+            case ast.IntConst():
+                result = False
+            case ast.Name(name=name):
+                result = self.scalars[name]
+            case ast.Next(arg=arg):
+                result = self.type_of(arg)
+            case ast.Not(arg=arg):
+                self.type_of(arg, expect_bool=True)
+                result = True
+            case ast.Binary(left=left, right=right):
+                self.type_of(left, expect_bool=True)
+                self.type_of(right, expect_bool=True)
+                result = True
+            case ast.Arith(left=left, right=right):
+                self.type_of(left, expect_bool=False)
+                self.type_of(right, expect_bool=False)
+                result = False
+            case ast.Compare(op=op, left=left, right=right):
+                lt = self.type_of(left)
+                rt = self.type_of(right)
+                if lt != rt:
+                    raise SpecError(f"cannot compare a {_tname(lt)} with a {_tname(rt)}",
+                                    e.span)
+                if lt and op not in (ast.CmpOp.EQ, ast.CmpOp.NE):
+                    raise SpecError(f"'{op.value}' compares integers, not booleans", e.span)
+                if op in (ast.CmpOp.EQ, ast.CmpOp.NE):
+                    self.literal_in_domain(left, right)
+                    self.literal_in_domain(right, left)
+                result = True
+            case ast.Temporal() | ast.Until():
+                self.type_of(e.arg if isinstance(e, ast.Temporal) else e.left, expect_bool=True)
+                result = True
+            case ast.Index() | ast.Tuple() | ast.Quantifier():
+                raise AssertionError("expanded formulas have no arrays, tuples or quantifiers")
+            case _:
+                assert_never(e)
+        if expect_bool is not None and result != expect_bool:
+            raise SpecError(f"expected a {_tname(expect_bool)}, found a {_tname(result)}",
+                            e.span)
+        return result
+
+    def literal_in_domain(self, var_side: ast.Expr, lit_side: ast.Expr) -> None:
+        inner = var_side.arg if isinstance(var_side, ast.Next) else var_side
+        if not (isinstance(inner, ast.Name) and isinstance(lit_side, ast.IntConst)):
+            return
+        var = next(v for v in self.variables if v.name == inner.name)
+        if not var.lo <= lit_side.value <= var.hi:
+            raise SpecError(f"{lit_side.value} is outside the domain {var.lo}..{var.hi} of "
+                            f"'{var.name}'", lit_side.span)
+
+    def owner_rules(self, side: ast.Side, kind: Kind, f: ast.Expr) -> None:
+        if side is not ast.Side.ASSUME or kind is Kind.LIVENESS:
+            return
+        owner = {v.name: v.owner for v in self.variables}
+        for node, under_next in _walk(f):
+            if not isinstance(node, ast.Name) or owner.get(node.name) is not ast.Owner.SYS:
+                continue
+            if kind is Kind.INIT:
+                raise SpecError(f"an init assumption may read environment variables only, not "
+                                f"system variable '{node.name}'", node.span,
+                                hint="move it to a guarantee")
+            if under_next:
+                raise SpecError(f"an assumption may not constrain the next value of system "
+                                f"variable '{node.name}'", node.span,
+                                hint="the environment moves first: its safety may read the "
+                                     "system's current values and its own next values")
+
+    # -- nested reachability -------------------------------------------------------------------
+
+    def reach_chain(self, f: ast.Expr) -> list[ast.Expr] | None:
+        """Return [p1, ..., pn] if ``f`` is F(p1 & F(p2 & ... F pn)), else None."""
+        stages: list[ast.Expr] = []
+        current: ast.Expr | None = f
+        while current is not None:
+            if not (isinstance(current, ast.Temporal)
+                    and current.op is ast.TempOp.EVENTUALLY):
+                return None
+            conjuncts = list(_conjuncts(current.arg))
+            inner = [c for c in conjuncts if _has_temporal(c)]
+            here = [c for c in conjuncts if not _has_temporal(c)]
+            if len(inner) > 1 or not here:
+                return None
+            stage = here[0]
+            for c in here[1:]:
+                stage = ast.Binary(ast.BinOp.AND, stage, c, c.span)
+            self.plain(stage, allow_next=False, context="a reachability target")
+            stages.append(stage)
+            current = inner[0] if inner else None
+        return stages
+
+    def rewrite_reach(self, part: ast.Part, stages: list[ast.Expr], f: ast.Expr,
+                      number: int) -> list[GR1Part]:
+        base = part.name or f"reach{number}"
+        name = f"{base}_stage"
+        while name in self.declared_at:
+            name = "_" + name
+        self.declared_at[name] = None
+        n = len(stages)
+        var = Variable(name, ast.Owner.SYS, 0, n, is_bool=False, auxiliary=True)
+        self.variables.append(var)
+        self.scalars[name] = False
+        span = f.span
+        stage = ast.Name(name, span)
+
+        def eq(e: ast.Expr, k: int) -> ast.Expr:
+            return ast.Compare(ast.CmpOp.EQ, e, ast.IntConst(k, span), span)
+
+        def conj(items: list[ast.Expr]) -> ast.Expr:
+            result = items[0]
+            for item in items[1:]:
+                result = ast.Binary(ast.BinOp.AND, result, item, span)
+            return result
+
+        rules: list[ast.Expr] = []
+        for k in range(n + 1):
+            options: list[ast.Expr] = []
+            for reached in range(k, n + 1):
+                met = stages[k:reached]
+                missed = [ast.Not(stages[reached], span)] if reached < n else []
+                condition = met + missed
+                target = eq(ast.Next(stage, span), reached)
+                if condition:
+                    options.append(ast.Binary(ast.BinOp.IMPLIES, conj(condition), target, span))
+                else:
+                    options.append(target)
+            rules.append(ast.Binary(ast.BinOp.IMPLIES, eq(stage, k), conj(options), span))
+        note = f"rewrite of nested reachability with {n} stage{'s' if n != 1 else ''}"
+        self.rewrites.append(
+            f"{part.name or f'guarantee #{number}'}: nested reachability of {n} target"
+            f"{'s' if n != 1 else ''} becomes memory "
+            f"'{name} : 0..{n}' (the number of targets met in order before the current step), "
+            f"init {name} = 0, a safety rule that counts, and the liveness G F {name} = {n}")
+        return [
+            GR1Part(part.side, Kind.INIT, part.name, eq(stage, 0), span, note),
+            GR1Part(part.side, Kind.SAFETY, part.name, conj(rules), span, note),
+            GR1Part(part.side, Kind.LIVENESS, part.name, eq(stage, n), span, note),
+        ]
+
+
+def _tname(is_bool: bool) -> str:
+    return "boolean" if is_bool else "integer"
+
+
+def _index_tuples(dims: tuple[ast.Dim, ...]) -> Iterator[tuple[int, ...]]:
+    if not dims:
+        yield ()
+        return
+    head, *rest = dims
+    for i in range(head.lo, head.hi + 1):
+        for tail in _index_tuples(tuple(rest)):
+            yield (i, *tail)
+
+
+def _conjuncts(f: ast.Expr) -> Iterator[ast.Expr]:
+    if isinstance(f, ast.Binary) and f.op is ast.BinOp.AND:
+        yield from _conjuncts(f.left)
+        yield from _conjuncts(f.right)
+    else:
+        yield f
+
+
+def _children(e: ast.Expr) -> tuple[ast.Expr, ...]:
+    match e:
+        case ast.BoolConst() | ast.IntConst() | ast.Name():
+            return ()
+        case ast.Next(arg=arg) | ast.Not(arg=arg) | ast.Temporal(arg=arg):
+            return (arg,)
+        case ast.Binary(left=l, right=r) | ast.Until(left=l, right=r) | \
+                ast.Compare(left=l, right=r) | ast.Arith(left=l, right=r):
+            return (l, r)
+        case ast.Index(base=base, indices=indices):
+            return (base, *indices)
+        case ast.Tuple(items=items):
+            return items
+        case ast.Quantifier(binders=binders, guard=guard, body=body):
+            bounds = tuple(x for b in binders for x in (b.lo, b.hi))
+            return (*bounds, *(() if guard is None else (guard,)), body)
+        case _:
+            assert_never(e)
+
+
+def _walk(e: ast.Expr, under_next: bool = False) -> Iterator[tuple[ast.Expr, bool]]:
+    """Every node with whether it stands under a ``Next``."""
+    yield e, under_next
+    inner = under_next or isinstance(e, ast.Next)
+    for child in _children(e):
+        yield from _walk(child, inner)
+
+
+def _names(e: ast.Expr) -> Iterator[str]:
+    for node, _ in _walk(e):
+        if isinstance(node, ast.Name):
+            yield node.name
+
+
+def _has_temporal(e: ast.Expr) -> bool:
+    return any(isinstance(n, ast.Temporal | ast.Until) for n, _ in _walk(e))

@@ -1,0 +1,212 @@
+"""Binary encoding of a specification's variables as BDD variables.
+
+Encoding (the documented default, see docs/semantics.md):
+
+* a boolean variable ``b`` is one BDD variable named ``b``; its next-step copy is ``b'``;
+* an integer variable ``p : lo..hi`` is encoded by the binary digits of ``p - lo``, most
+  significant first, named ``p.k`` for the digit of weight ``2**k`` (``p.2, p.1, p.0``), with
+  next-step copies ``p.k'``. Codes above ``hi - lo`` are *out of domain*: :meth:`VarTable.domain`
+  excludes them, and the game builder conjoins it to the initial condition and to both the current
+  and the next side of each transition relation.
+
+Variable order: the specification's declaration order, each variable's digits most significant
+first, and every BDD variable immediately followed by its next-step copy
+(``x_0, x_0', x_1, x_1', ...``). Dynamic reordering is off unless the manager was made with it.
+
+Valuations are ``dict[str, bool | int]`` from variable names to values (``bool`` for booleans,
+``int`` for integers). "Smallest" means lexicographically smallest: variables in the order given
+(callers pass spec order), each variable's values ascending, ``False < True``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+
+from mtdra.spec.gr1spec import Variable
+from mtdra.symbolic.manager import Manager, Node
+
+Value = bool | int
+Valuation = dict[str, Value]
+
+PRIME = "'"
+
+
+def _digit_names(variable: Variable) -> tuple[str, ...]:
+    if variable.is_bool:
+        return (variable.name,)
+    return tuple(f"{variable.name}.{k}" for k in reversed(range(variable.bits)))
+
+
+class VarTable:
+    """The BDD variables of a list of specification variables, declared in a fresh manager.
+
+    Construction declares every digit and its next-step copy in the documented order. All
+    methods that take a variable name raise ``KeyError`` for a name not in the table.
+    """
+
+    def __init__(self, manager: Manager, variables: Sequence[Variable]) -> None:
+        self.manager = manager
+        self.variables: tuple[Variable, ...] = tuple(variables)
+        self._by_name: dict[str, Variable] = {v.name: v for v in self.variables}
+        self._digits: dict[str, tuple[str, ...]] = {}
+        order: list[str] = []
+        for variable in self.variables:
+            digits = _digit_names(variable)
+            self._digits[variable.name] = digits
+            for digit in digits:
+                order.extend((digit, digit + PRIME))
+        manager.declare(*order)
+        self.order: tuple[str, ...] = tuple(order)
+        self._prime_map = {d: d + PRIME for d in order[0::2]}
+        self._unprime_map = {d + PRIME: d for d in order[0::2]}
+        self._domains: dict[tuple[str, bool], Node] = {}
+
+    # -- names --------------------------------------------------------------------------------
+
+    def variable(self, name: str) -> Variable:
+        return self._by_name[name]
+
+    def has(self, name: str) -> bool:
+        return name in self._by_name
+
+    def digits(self, name: str, primed: bool = False) -> tuple[str, ...]:
+        """The BDD variable names of ``name``, most significant digit first."""
+        digits = self._digits[name]
+        return tuple(d + PRIME for d in digits) if primed else digits
+
+    def digit_names(self, variables: Iterable[Variable], primed: bool = False) -> list[str]:
+        return [d for v in variables for d in self.digits(v.name, primed)]
+
+    # -- building blocks ----------------------------------------------------------------------
+
+    def var(self, name: str, primed: bool = False) -> Node:
+        """The BDD of a boolean variable (or of its next-step copy)."""
+        (digit,) = self.digits(name, primed)
+        return self.manager.var(digit)
+
+    def eq(self, name: str, value: int, primed: bool = False) -> Node:
+        """``name = value``; false for a value outside the variable's domain."""
+        variable = self._by_name[name]
+        if not variable.lo <= value <= variable.hi:
+            return self.manager.false
+        code = value - variable.lo
+        result = self.manager.true
+        digits = self.digits(name, primed)
+        for k, digit in enumerate(digits):
+            bit = (code >> (len(digits) - 1 - k)) & 1
+            literal = self.manager.var(digit)
+            result &= literal if bit else ~literal
+        return result
+
+    def domain(self, variables: Iterable[Variable], primed: bool = False) -> Node:
+        """Conjunction of ``lo <= v <= hi`` over the given variables (code ≤ hi - lo)."""
+        result = self.manager.true
+        for variable in variables:
+            key = (variable.name, primed)
+            if key not in self._domains:
+                self._domains[key] = self._code_at_most(
+                    self.digits(variable.name, primed), variable.size - 1
+                )
+            result &= self._domains[key]
+        return result
+
+    def _code_at_most(self, digits: Sequence[str], bound: int) -> Node:
+        # Built from the least significant digit up: "code <= bound" for the digits seen so far.
+        result = self.manager.true
+        width = len(digits)
+        for k in range(width):
+            literal = self.manager.var(digits[width - 1 - k])
+            # A 1 in the bound lets a 0 here win outright; a 0 in the bound forbids a 1 here.
+            result = (~literal | result) if (bound >> k) & 1 else (~literal & result)
+        return result
+
+    def prime(self, node: Node) -> Node:
+        """Rename every current-state variable to its next-step copy (node must not use primes)."""
+        return self.manager.let(self._prime_map, node)
+
+    def unprime(self, node: Node) -> Node:
+        """Rename next-step copies to current-state variables (node must use no current ones)."""
+        return self.manager.let(self._unprime_map, node)
+
+    # -- valuations ---------------------------------------------------------------------------
+
+    def assignment(self, values: Mapping[str, Value], primed: bool = False) -> dict[str, bool]:
+        """The digit assignment of a valuation; values must lie in their domains."""
+        bits: dict[str, bool] = {}
+        for name, value in values.items():
+            variable = self._by_name[name]
+            digits = self.digits(name, primed)
+            code = int(value) - variable.lo
+            if not 0 <= code < variable.size:
+                raise ValueError(f"value {value!r} of {name!r} is outside {variable.type_text()}")
+            for k, digit in enumerate(digits):
+                bits[digit] = bool((code >> (len(digits) - 1 - k)) & 1)
+        return bits
+
+    def cube(self, values: Mapping[str, Value], primed: bool = False) -> Node:
+        """The conjunction ``v = values[v]`` over the given variables."""
+        return self.manager.cube(self.assignment(values, primed))
+
+    def restrict(self, node: Node, values: Mapping[str, Value], primed: bool = False) -> Node:
+        """Substitute the given values (the cofactor of ``node``)."""
+        if not values:
+            return node
+        return self.manager.let(self.assignment(values, primed), node)
+
+    def _project(self, node: Node, digits: Sequence[str]) -> Node:
+        keep = set(digits)
+        others = [d for d in self.manager.support(node) if d not in keep]
+        return self.manager.exist(others, node) if others else node
+
+    def pick(
+        self, node: Node, variables: Sequence[Variable], primed: bool = False
+    ) -> Valuation | None:
+        """The smallest in-domain valuation of ``variables`` that some extension makes ``node``
+        true, or None if there is none."""
+        digits = self.digit_names(variables, primed)
+        current = self._project(node & self.domain(variables, primed), digits)
+        if current == self.manager.false:
+            return None
+        bits: dict[str, bool] = {}
+        for digit in digits:
+            low = self.manager.let({digit: False}, current)
+            if low != self.manager.false:
+                bits[digit], current = False, low
+            else:
+                bits[digit], current = True, self.manager.let({digit: True}, current)
+        return self._decode(bits, variables, primed)
+
+    def enumerate(
+        self, node: Node, variables: Sequence[Variable], primed: bool = False
+    ) -> Iterator[Valuation]:
+        """Every in-domain valuation of ``variables`` that some extension makes ``node`` true,
+        in ascending order (see the module docstring)."""
+        digits = self.digit_names(variables, primed)
+        start = self._project(node & self.domain(variables, primed), digits)
+        false = self.manager.false
+
+        def walk(index: int, current: Node, bits: dict[str, bool]) -> Iterator[dict[str, bool]]:
+            if current == false:
+                return
+            if index == len(digits):
+                yield dict(bits)
+                return
+            digit = digits[index]
+            for bit in (False, True):
+                bits[digit] = bit
+                yield from walk(index + 1, self.manager.let({digit: bit}, current), bits)
+            del bits[digit]
+
+        for bits in walk(0, start, {}):
+            yield self._decode(bits, variables, primed)
+
+    def _decode(
+        self, bits: Mapping[str, bool], variables: Sequence[Variable], primed: bool
+    ) -> Valuation:
+        values: Valuation = {}
+        for variable in variables:
+            code = 0
+            for digit in self.digits(variable.name, primed):
+                code = 2 * code + int(bits[digit])
+            values[variable.name] = bool(code) if variable.is_bool else variable.lo + code
+        return values
