@@ -22,6 +22,7 @@ EXIT_USAGE = 2
 # ``func`` (``args -> int``) as the parser default.
 COMMAND_MODULES = (
     "mtdra.commands.check",
+    "mtdra.commands.demo",
 )
 
 

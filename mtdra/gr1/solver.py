@@ -1,0 +1,267 @@
+"""The GR(1) fixpoint of Bloem, Jobstmann, Piterman, Pnueli, Sa'ar, "Synthesis of Reactive(1)
+Designs", Journal of Computer and System Sciences 78(3), 2012 (Sect. 4, Eq. (3) and Alg. 1).
+
+The winning region of the system is
+
+    W = νz. ∧_j μy. ∨_i νx. cpre((J_s^j ∧ z') ∨ y' ∨ (¬J_e^i ∧ x'))
+
+where ``j`` ranges over the system goals J_s^j, ``i`` over the environment assumptions
+J_e^i (both transition predicates; an empty list is the single goal ``true``), and ``cpre`` is
+the controllable predecessor of the chosen semantics (common.md, gr1-semantics.md):
+
+* Mealy (default, as Slugs): ``cpre(T) = ∀x'. (ρe → ∃y'. (ρs ∧ T))``;
+* Moore: ``cpre(T) = ∃y'. ∀x'. (ρe → (ρs ∧ T))``; ρs may then not read any x'.
+
+Both make a state without a legal x' winning for the system, and a state where some legal x'
+has no legal y' losing. As in the paper, the rings of the final z iteration are kept for
+strategy extraction: ``y[j][r]`` is the r-th iterate of the μy fixpoint for goal j (states that
+reach J_s^j within r+1 "phases"), and ``x[j][r][i]`` the νx fixpoint for assumption i computed
+while building ``y[j][r]``; ``y[j][r] = ∨_i x[j][r][i]``.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+from mtdra.errors import SpecError
+from mtdra.spec.ast import Expr, Name, Next, Side
+from mtdra.spec.gr1spec import GR1Spec, InitMode, Kind, Semantics
+from mtdra.symbolic import Node, SymbolicGame, build_game, node_count
+
+
+@dataclass(frozen=True)
+class Statistics:
+    """What one solve did: iteration counts, BDD sizes and wall-clock seconds per phase."""
+
+    z_iterations: int
+    y_iterations: int
+    x_iterations: int
+    nodes: dict[str, int] = field(default_factory=dict)
+    seconds: dict[str, float] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Solution:
+    """The result of :func:`solve`.
+
+    ``winning`` is the system's winning region W when ``complete``; when the solver stopped
+    early because the initial condition was already lost, it is an over-approximation of W,
+    ``realizable`` is False and the rings are empty.
+    """
+
+    game: SymbolicGame
+    semantics: Semantics
+    init: InitMode
+    realizable: bool
+    complete: bool
+    winning: Node
+    y: tuple[tuple[Node, ...], ...]
+    x: tuple[tuple[tuple[Node, ...], ...], ...]
+    stats: Statistics
+
+
+class Cpre:
+    """The controllable predecessor of one game under one semantics.
+
+    ``cpre(target)`` takes a predicate of the transition (s, s') — usually a primed state set,
+    possibly conjoined with goals — and returns the states (within the domain) from which the
+    system can force the next transition into it.
+    """
+
+    def __init__(self, game: SymbolicGame, semantics: Semantics) -> None:
+        self.game = game
+        self.semantics = semantics
+        self._env_next = game.digits(game.env_vars, True)
+        self._sys_next = game.digits(game.sys_vars, True)
+
+    def __call__(self, target: Node) -> Node:
+        game, m = self.game, self.game.manager
+        if self.semantics is Semantics.MEALY:
+            answer = m.exist(self._sys_next, game.sys_trans & target)
+            result = m.forall(self._env_next, ~game.env_trans | answer)
+        else:
+            forced = m.forall(self._env_next, ~game.env_trans | (game.sys_trans & target))
+            result = m.exist(self._sys_next, forced)
+        return result & game.domain
+
+
+def check_moore(spec: GR1Spec) -> None:
+    """Raise ``SpecError`` if a system safety part reads an environment variable's next value
+    (not allowed under Moore semantics, where the system moves first)."""
+    env_names = {v.name for v in spec.env_vars}
+    for part in spec.parts_of(Side.GUARANTEE, Kind.SAFETY):
+        culprit = _env_next_read(part.formula, env_names, inside_next=False)
+        if culprit is not None:
+            raise SpecError(
+                f"under Moore semantics the system cannot read the next value of {culprit!r}",
+                part.span,
+                filename=spec.filename,
+                source=spec.source or None,
+                hint="use --semantics mealy, or refer to the current value",
+            )
+
+
+def _env_next_read(expr: Expr, env_names: set[str], inside_next: bool) -> str | None:
+    if isinstance(expr, Name):
+        return expr.name if inside_next and expr.name in env_names else None
+    if isinstance(expr, Next):
+        return _env_next_read(expr.arg, env_names, True)
+    for child in ("arg", "left", "right"):
+        sub = getattr(expr, child, None)
+        if sub is not None:
+            found = _env_next_read(sub, env_names, inside_next)
+            if found is not None:
+                return found
+    return None
+
+
+def initial_condition_holds(game: SymbolicGame, mode: InitMode, winning: Node) -> bool:
+    """Whether the initial condition holds for the set ``winning`` (see InitMode and common.md).
+
+    θe and θs include the domains. FORALL_FORALL also fails when θe is satisfiable but no joint
+    valuation satisfies θe ∧ θs.
+    """
+    m = game.manager
+    env, sys = game.digits(game.env_vars, False), game.digits(game.sys_vars, False)
+    theta_e, theta_s = game.env_init, game.sys_init
+    if mode is InitMode.FORALL_EXISTS:
+        return bool(m.forall(env, ~theta_e | m.exist(sys, theta_s & winning)) == m.true)
+    if mode is InitMode.FORALL_FORALL:
+        joint = theta_e & theta_s
+        if joint == m.false:
+            return bool(theta_e == m.false)
+        return bool((joint & ~winning) == m.false)
+    if mode is InitMode.EXISTS_FORALL:
+        sys_domain = game.table.domain(game.sys_vars)
+        good = m.forall(env, ~theta_e | (theta_s & winning))
+        return bool((sys_domain & good) != m.false)
+    return bool((theta_e & theta_s & winning) != m.false)
+
+
+def solve(
+    spec: GR1Spec,
+    semantics: Semantics = Semantics.MEALY,
+    init: InitMode = InitMode.FORALL_EXISTS,
+    backend: str = "cudd",
+    reorder: bool = False,
+    *,
+    early_stop: bool = True,
+    warm_start: bool = True,
+) -> Solution:
+    """Solve the GR(1) game of ``spec`` under the given semantics and initial-condition mode.
+
+    With ``early_stop`` the solver returns as soon as the initial condition fails for the
+    current z (z only shrinks, so it would fail for W too); such a Solution is not ``complete``.
+    ``warm_start`` reuses the x fixpoints of the previous z iteration (see ``_x_fixpoint``).
+    Raises ``SpecError`` (Moore with ρs reading x') and ``InputError`` (unknown backend).
+    """
+    if semantics is Semantics.MOORE:
+        check_moore(spec)
+    started = time.perf_counter()
+    game = build_game(spec, backend, reorder)
+    built = time.perf_counter()
+    solver = _Fixpoint(game, Cpre(game, semantics), warm_start)
+    stopped_early = False
+    z = game.domain
+    while True:
+        new_z = solver.z_step(z)
+        if new_z == z:
+            break
+        z = new_z
+        if early_stop and not initial_condition_holds(game, init, z):
+            stopped_early = True
+            break
+    realizable = not stopped_early and initial_condition_holds(game, init, z)
+    finished = time.perf_counter()
+    nodes = game.node_counts()
+    nodes["winning"] = node_count(z)
+    nodes["manager"] = len(game.manager)
+    stats = Statistics(
+        z_iterations=solver.z_iterations,
+        y_iterations=solver.y_iterations,
+        x_iterations=solver.x_iterations,
+        nodes=nodes,
+        seconds={"build": built - started, "solve": finished - built},
+    )
+    y, x = ((), ()) if stopped_early else (solver.y, solver.x)
+    return Solution(game, semantics, init, realizable, not stopped_early, z, y, x, stats)
+
+
+class _Fixpoint:
+    """The nested fixpoint; ``z_step`` computes one iteration of the outer νz."""
+
+    def __init__(self, game: SymbolicGame, cpre: Cpre, warm_start: bool) -> None:
+        self.game = game
+        self.cpre = cpre
+        self.warm_start = warm_start
+        self.z_iterations = self.y_iterations = self.x_iterations = 0
+        self.y: tuple[tuple[Node, ...], ...] = ()
+        self.x: tuple[tuple[tuple[Node, ...], ...], ...] = ()
+        # x fixpoints of the previous z iteration, per (j, i), one per y iterate (incl. last).
+        self._previous: dict[tuple[int, int], list[Node]] = {}
+
+    def z_step(self, z: Node) -> Node:
+        game, m = self.game, self.game.manager
+        self.z_iterations += 1
+        z_next = game.table.prime(z)
+        new_z = z
+        all_y: list[tuple[Node, ...]] = []
+        all_x: list[tuple[tuple[Node, ...], ...]] = []
+        current: dict[tuple[int, int], list[Node]] = {}
+        for j, sys_goal in enumerate(game.sys_goals):
+            toward_goal = sys_goal & z_next
+            y = m.false
+            rings: list[Node] = []
+            ring_x: list[tuple[Node, ...]] = []
+            while True:
+                self.y_iterations += 1
+                target = toward_goal | game.table.prime(y)
+                new_y = m.false
+                xs: list[Node] = []
+                for i, env_goal in enumerate(game.env_goals):
+                    r = len(rings)
+                    x = self._x_fixpoint(z, target, env_goal, self._previous.get((j, i)), r)
+                    current.setdefault((j, i), []).append(x)
+                    xs.append(x)
+                    new_y |= x
+                if new_y == y:
+                    break
+                rings.append(new_y)
+                ring_x.append(tuple(xs))
+                y = new_y
+            new_z &= y
+            all_y.append(tuple(rings))
+            all_x.append(tuple(ring_x))
+        self._previous = current
+        self.y, self.x = tuple(all_y), tuple(all_x)
+        return new_z
+
+    def _x_fixpoint(
+        self, z: Node, target: Node, env_goal: Node, previous: list[Node] | None, r: int
+    ) -> Node:
+        """νx. z ∧ cpre(target ∨ (¬J_e^i ∧ x')), computed downwards from ``start``.
+
+        Intersecting with z does not change W (every state of an x fixpoint at the final z is
+        winning), and keeps the iterates decreasing. Warm start (Firman, Maoz, Ringert 2020):
+        the iteration may start from any ``start`` that contains the greatest fixpoint. Here z
+        only shrinks between outer iterations, hence (by monotonicity, induction on r) the
+        r-th y iterate and the target only shrink, so the r-th x fixpoint of the previous z
+        iteration (or its last one, for r beyond it) contains the new one; we start from its
+        intersection with z.
+        """
+        m = self.game.manager
+        start = z
+        if self.warm_start and previous:
+            start = z & previous[min(r, len(previous) - 1)]
+        if env_goal == m.true:
+            # No assumption to violate: ¬J_e ∧ x' is false and the fixpoint is one step.
+            self.x_iterations += 1
+            return start & self.cpre(target)
+        x = start
+        while True:
+            self.x_iterations += 1
+            new_x = start & self.cpre(target | (~env_goal & self.game.table.prime(x)))
+            if new_x == x:
+                return x
+            x = new_x
