@@ -35,8 +35,12 @@ def read_source(path: str | Path) -> str:
     """Read a spec file as UTF-8; a missing or unreadable file is an ``InputError``."""
     try:
         return Path(path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as error:
-        raise InputError(f"cannot read {path}: {error}") from None
+    except OSError as error:
+        raise InputError(f"cannot read the file: {error.strerror or error}",
+                         filename=str(path)) from None
+    except UnicodeDecodeError as error:
+        raise InputError(f"not UTF-8 text ({error.reason} at byte {error.start})",
+                         filename=str(path)) from None
 
 
 def load_spec(path: str | Path) -> GR1Spec:

@@ -31,6 +31,7 @@ from mtdra.errors import Span, SpecError
 from mtdra.spec import ast
 from mtdra.spec.expand import ArrayInfo, Expander, element_name
 from mtdra.spec.gr1spec import GR1Part, GR1Spec, Kind, Variable
+from mtdra.spec.parser import NESTED_TOO_DEEPLY
 
 ALLOWED_FORMS = ("allowed forms: an init formula (no temporal operator), G φ, G F φ, and for "
                  "guarantees F(p1 & F(p2 & ... F pn)); φ may use next, not nested")
@@ -50,6 +51,8 @@ def check_spec(tree: ast.Spec, source: str = "", filename: str | None = None) ->
         return _Checker(tree, source, filename).run()
     except SpecError as error:
         raise error.located(filename, source) from None
+    except RecursionError:
+        raise SpecError(NESTED_TOO_DEEPLY, filename=filename, source=source) from None
 
 
 class _Checker:
@@ -238,8 +241,7 @@ class _Checker:
                 lt = self.type_of(left)
                 rt = self.type_of(right)
                 if lt != rt:
-                    raise SpecError(f"cannot compare a {_tname(lt)} with a {_tname(rt)}",
-                                    e.span)
+                    raise SpecError(f"cannot compare {_a(lt)} with {_a(rt)}", e.span)
                 if lt and op not in (ast.CmpOp.EQ, ast.CmpOp.NE):
                     raise SpecError(f"'{op.value}' compares integers, not booleans", e.span)
                 if op in (ast.CmpOp.EQ, ast.CmpOp.NE):
@@ -254,8 +256,7 @@ class _Checker:
             case _:
                 assert_never(e)
         if expect_bool is not None and result != expect_bool:
-            raise SpecError(f"expected a {_tname(expect_bool)}, found a {_tname(result)}",
-                            e.span)
+            raise SpecError(f"expected {_a(expect_bool)}, found {_a(result)}", e.span)
         return result
 
     def literal_in_domain(self, var_side: ast.Expr, lit_side: ast.Expr) -> None:
@@ -356,8 +357,8 @@ class _Checker:
         ]
 
 
-def _tname(is_bool: bool) -> str:
-    return "boolean" if is_bool else "integer"
+def _a(is_bool: bool) -> str:
+    return "a boolean" if is_bool else "an integer"
 
 
 def _index_tuples(dims: tuple[ast.Dim, ...]) -> Iterator[tuple[int, ...]]:

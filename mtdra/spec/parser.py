@@ -30,6 +30,8 @@ _TOKEN_TEXT = {
     "__ANON_1": "':='", "$END": "end of input",
 }
 
+NESTED_TOO_DEEPLY = "the specification is nested too deeply (Python's recursion limit)"
+
 _BINOPS = {"IFF": ast.BinOp.IFF, "IMPLIES": ast.BinOp.IMPLIES, "OR": ast.BinOp.OR,
            "AND": ast.BinOp.AND}
 _CMPOPS = {op.value: op for op in ast.CmpOp}
@@ -38,7 +40,9 @@ _CMPOPS = {op.value: op for op in ast.CmpOp}
 @cache
 def _parser() -> lark.Lark:
     text = resources.files("mtdra.grammar").joinpath("mtdra.lark").read_text(encoding="utf-8")
-    return lark.Lark(text, parser="lalr", strict=True, propagate_positions=True,
+    # The basic lexer (not lark's default contextual one) keeps keywords reserved everywhere:
+    # the contextual lexer would read ``forall`` as a name wherever a keyword cannot stand.
+    return lark.Lark(text, parser="lalr", lexer="basic", strict=True, propagate_positions=True,
                      maybe_placeholders=False)
 
 
@@ -54,6 +58,14 @@ def _tok_span(tok: Token) -> Span:
     end_line = tok.end_line if tok.end_line is not None else line
     end_col = tok.end_column if tok.end_column is not None else col + len(tok)
     return Span(line, col, end_line, end_col)
+
+
+def _int(tok: Token) -> int:
+    try:
+        return int(tok)
+    except ValueError:  # more digits than Python converts (sys.get_int_max_str_digits)
+        raise SpecError(f"integer literal of {len(tok)} digits is too long", _tok_span(tok)) \
+            from None
 
 
 @v_args(meta=True)
@@ -94,7 +106,7 @@ class _ToAst(Transformer[Token, ast.Spec]):
         return ast.IntType(items[0], items[1], _span_of(meta))
 
     def signed(self, meta: Any, items: list[Token]) -> int:
-        return -int(items[1]) if len(items) == 2 else int(items[0])
+        return -_int(items[1]) if len(items) == 2 else _int(items[0])
 
     def define(self, meta: Any, items: list[Any]) -> ast.Define:
         return ast.Define(str(items[0]), items[1], _span_of(meta))
@@ -156,10 +168,10 @@ class _ToAst(Transformer[Token, ast.Spec]):
         return ast.BoolConst(False, _span_of(meta))
 
     def int_lit(self, meta: Any, items: list[Token]) -> ast.IntConst:
-        return ast.IntConst(int(items[0]), _span_of(meta))
+        return ast.IntConst(_int(items[0]), _span_of(meta))
 
     def neg_int(self, meta: Any, items: list[Token]) -> ast.IntConst:
-        return ast.IntConst(-int(items[1]), _span_of(meta))
+        return ast.IntConst(-_int(items[1]), _span_of(meta))
 
     def name(self, meta: Any, items: list[Token]) -> ast.Name:
         return ast.Name(str(items[0]), _tok_span(items[0]))
@@ -184,6 +196,8 @@ def parse_text(text: str, filename: str | None = None) -> ast.Spec:
         raise
     except lark.exceptions.UnexpectedInput as error:
         raise _syntax_error(error, text, filename) from None
+    except RecursionError:
+        raise SpecError(NESTED_TOO_DEEPLY, filename=filename, source=text) from None
     return result
 
 
@@ -196,13 +210,19 @@ def _syntax_error(error: lark.exceptions.UnexpectedInput, text: str,
         char = text[pos] if pos < len(text) else ""
         message = f"unexpected character {char!r}"
         span = Span(line, col, line, col + 1)
-        expected: set[str] = set(error.allowed or ())
+        # The basic lexer lists every terminal as allowed, which says nothing.
+        expected: set[str] = set()
     elif isinstance(error, lark.exceptions.UnexpectedToken):
         tok = error.token
         if tok.type == "$END":
             message = "unexpected end of input"
-            lines = text.splitlines() or [""]
-            line, col = len(lines), len(lines[-1]) + 1
+            if tok.end_line is not None and tok.end_column is not None:
+                # lark gives the end marker the position of the last token: point just after
+                # it, not after trailing blank lines and comments.
+                line, col = tok.end_line, tok.end_column
+            else:
+                lines = text.splitlines() or [""]
+                line, col = len(lines), len(lines[-1]) + 1
             span = Span(line, col, line, col + 1)
         else:
             message = f"unexpected {_describe(tok)}"
@@ -213,7 +233,10 @@ def _syntax_error(error: lark.exceptions.UnexpectedInput, text: str,
         span = Span(line, col, line, col + 1)
         expected = set(getattr(error, "expected", ()) or ())
     hint = None
-    if expected:
+    if isinstance(error, lark.exceptions.UnexpectedToken) \
+            and error.token.type in ("FORALL", "EXISTS"):
+        hint = "a quantifier as an operand needs parentheses: G (forall i in 1..3: ...)"
+    elif expected:
         names = sorted({_TOKEN_TEXT.get(e, e.lower()) for e in expected})
         if len(names) > 8:
             names = [*names[:8], "..."]

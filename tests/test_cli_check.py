@@ -1,0 +1,124 @@
+"""``mtdra check``, run as a separate process the way a user runs it."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "paper_example1.gr1"
+
+
+def mtdra(*args: str | Path) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "mtdra.cli", *map(str, args)],
+                          capture_output=True, text=True, timeout=120, check=False)
+
+
+def test_check_paper_example_lists_every_part_with_its_kind() -> None:
+    result = mtdra("check", EXAMPLE)
+    assert result.returncode == 0, result.stderr
+    assert result.stderr == ""
+    out = result.stdout
+    assert out.startswith(f"{EXAMPLE}: ok (spec paper_example1)\n")
+    assert "variables: 48 env (48 bits), 52 sys (52 bits)\n" in out
+    assert "parts: 10\n" in out
+    expected = [
+        ("assume", "phi_d_init", "init"), ("assume", "phi_d_sing", "safety"),
+        ("assume", "phi_d_term", "safety"), ("assume", "phi_d_rul", "safety"),
+        ("assume", "phi_d_obj", "liveness"), ("guarantee", "phi_a_init", "init"),
+        ("guarantee", "phi_a_sing", "safety"), ("guarantee", "phi_a_term", "safety"),
+        ("guarantee", "phi_a_rul", "safety"), ("guarantee", "phi_a_obj", "liveness"),
+    ]
+    rows = re.findall(r"^  (assume|guarantee) +(\S+) +(init|safety|liveness) +line \d+$", out,
+                      flags=re.MULTILINE)
+    assert rows == expected
+    assert re.search(r"^  sys  a\[6\]\[8\] +bool +1 bit", out, flags=re.MULTILINE)
+    assert re.search(r"^  env  d\[4\]\[1\] +bool +1 bit", out, flags=re.MULTILINE)
+
+
+def test_bad_spec_exits_2_with_a_located_message(tmp_path: Path) -> None:
+    spec = tmp_path / "bad.gr1"
+    spec.write_text("sys x : 0..3\nguarantee G (x' = xx + 1)\n", encoding="utf-8")
+    result = mtdra("check", spec)
+    assert result.returncode == 2
+    assert result.stdout == ""
+    assert result.stderr == (
+        f"{spec}:2:19: error: undeclared name 'xx' (did you mean 'x'?)\n"
+        "    guarantee G (x' = xx + 1)\n"
+        "                      ^^\n")
+
+
+def test_syntax_error_exits_2_without_traceback(tmp_path: Path) -> None:
+    spec = tmp_path / "syntax.gr1"
+    spec.write_text("sys x\nguarantee G (x &\n", encoding="utf-8")
+    result = mtdra("check", spec)
+    assert result.returncode == 2
+    assert result.stderr.startswith(f"{spec}:2:17: error: unexpected end of input\n")
+    assert "Traceback" not in result.stderr
+
+
+def test_non_gr1_spec_exits_2(tmp_path: Path) -> None:
+    spec = tmp_path / "fg.gr1"
+    spec.write_text("sys p\nguarantee F G p\n", encoding="utf-8")
+    result = mtdra("check", spec)
+    assert result.returncode == 2
+    assert f"{spec}:2:11: error: this formula is not GR(1)" in result.stderr
+    assert "hint: allowed forms" in result.stderr
+    assert "Traceback" not in result.stderr
+
+
+def test_missing_file_exits_2(tmp_path: Path) -> None:
+    missing = tmp_path / "nowhere.gr1"
+    result = mtdra("check", missing)
+    assert result.returncode == 2
+    assert result.stderr == f"{missing}: error: cannot read the file: No such file or directory\n"
+
+
+def test_file_that_is_not_utf8_exits_2(tmp_path: Path) -> None:
+    spec = tmp_path / "binary.gr1"
+    spec.write_bytes(b"sys x\n\xff\xfe\n")
+    result = mtdra("check", spec)
+    assert result.returncode == 2
+    assert result.stderr.startswith(f"{spec}: error: not UTF-8 text")
+    assert "Traceback" not in result.stderr
+
+
+def test_usage_error_exits_2() -> None:
+    result = mtdra("check")
+    assert result.returncode == 2
+    assert "usage: mtdra check" in result.stderr
+
+
+def test_explain_shows_the_nested_reachability_rewrite(tmp_path: Path) -> None:
+    spec = tmp_path / "reach.gr1"
+    spec.write_text("env p1\nsys p2, p3\nguarantee visit: F (p1 & F (p2 & F p3))\n",
+                    encoding="utf-8")
+    result = mtdra("check", "--explain", spec)
+    assert result.returncode == 0, result.stderr
+    out = result.stdout
+    assert re.search(r"^  sys  visit_stage +0\.\.3 +2 bits +\(added by rewrite\)$", out,
+                     flags=re.MULTILINE)
+    rows = re.findall(r"^  guarantee (\S+) +(init|safety|liveness) +line (\d+)$", out,
+                      flags=re.MULTILINE)
+    assert rows == [("visit", "init", "3"), ("visit", "safety", "3"), ("visit", "liveness", "3")]
+    assert "\n      visit_stage = 0\n" in out
+    assert "\n      visit_stage = 3\n" in out
+    assert "(p1 & p2 & p3 -> visit_stage' = 3)" in out
+    assert ("rewrite: visit: nested reachability of 3 targets becomes memory "
+            "'visit_stage : 0..3'") in out
+    # Without --explain neither formulas nor rewrites are shown.
+    plain = mtdra("check", spec).stdout
+    assert "rewrite:" not in plain and "visit_stage =" not in plain
+
+
+def test_installed_console_script_if_present() -> None:
+    script = Path(sys.executable).parent / "mtdra"
+    if not script.exists():
+        pytest.skip("the console script is not installed next to this interpreter")
+    result = subprocess.run([str(script), "check", str(EXAMPLE)], capture_output=True, text=True,
+                            timeout=120, check=False)
+    assert result.returncode == 0
+    assert "parts: 10" in result.stdout
