@@ -23,6 +23,9 @@ EXIT_USAGE = 2
 COMMAND_MODULES = (
     "mtdra.commands.check",
     "mtdra.commands.demo",
+    "mtdra.commands.generate",
+    "mtdra.commands.synth",
+    "verify.command",
 )
 
 

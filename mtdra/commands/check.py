@@ -6,7 +6,8 @@ import argparse
 import sys
 from typing import Any
 
-from mtdra.spec import check_text, print_expr, read_source
+from mtdra.inputs import is_scenario, spec_text
+from mtdra.spec import check_text, print_expr
 from mtdra.spec.ast import Side
 
 
@@ -15,15 +16,16 @@ def register(subparsers: Any) -> None:
         "check", help="check a specification and summarize it",
         description="Parse and check a GR(1) specification. Exit 0 if it is well formed, "
                     "2 with file:line:col and the reason if not.")
-    parser.add_argument("spec", help="specification file (.gr1)")
+    parser.add_argument("spec", help="specification (.gr1) or scenario (.yaml)")
     parser.add_argument("--explain", action="store_true",
                         help="also show the rewrites (nested reachability) and expanded parts")
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    text = read_source(args.spec)
-    checked = check_text(text, args.spec)
+    text = spec_text(args.spec)
+    label = f"<generated from {args.spec}>" if is_scenario(args.spec) else args.spec
+    checked = check_text(text, label)
     spec = checked.spec
     out = sys.stdout
     out.write(f"{args.spec}: ok" + (f" (spec {spec.name})" if spec.name else "") + "\n")

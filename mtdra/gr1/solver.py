@@ -148,18 +148,20 @@ def solve(
     *,
     early_stop: bool = True,
     warm_start: bool = True,
+    order: str = "declaration",
 ) -> Solution:
     """Solve the GR(1) game of ``spec`` under the given semantics and initial-condition mode.
 
     With ``early_stop`` the solver returns as soon as the initial condition fails for the
     current z (z only shrinks, so it would fail for W too); such a Solution is not ``complete``.
     ``warm_start`` reuses the x fixpoints of the previous z iteration (see ``_x_fixpoint``).
+    ``order`` names the BDD variable order (``mtdra.symbolic.variable_order``).
     Raises ``SpecError`` (Moore with ρs reading x') and ``InputError`` (unknown backend).
     """
     if semantics is Semantics.MOORE:
         check_moore(spec)
     started = time.perf_counter()
-    game = build_game(spec, backend, reorder)
+    game = build_game(spec, backend, reorder, order)
     built = time.perf_counter()
     solver = _Fixpoint(game, Cpre(game, semantics), warm_start)
     stopped_early = False

@@ -16,7 +16,7 @@ from typing import Any
 
 import yaml
 
-from mtdra.errors import InputError
+from mtdra.errors import InputError, Span
 from mtdra.spec.gr1spec import Semantics
 
 Cell = tuple[int, int]
@@ -109,9 +109,11 @@ def parse_scenario(text: str, filename: str = "<scenario>") -> Scenario:
         data = yaml.safe_load(text)
     except yaml.YAMLError as error:
         mark = getattr(error, "problem_mark", None)
-        where = f":{mark.line + 1}:{mark.column + 1}" if mark is not None else ""
+        span = None if mark is None else Span(mark.line + 1, mark.column + 1, mark.line + 1,
+                                              mark.column + 2)
         problem = getattr(error, "problem", None) or str(error)
-        raise InputError(f"{filename}{where}: error: not valid YAML: {problem}") from None
+        raise InputError(f"not valid YAML: {problem}", span, filename=filename,
+                         source=text) from None
     return _Reader(filename).scenario(data)
 
 
@@ -120,7 +122,7 @@ class _Reader:
         self.filename = filename
 
     def fail(self, path: str, message: str) -> InputError:
-        return InputError(f"{self.filename}: error: {path}: {message}")
+        return InputError(f"{path}: {message}", filename=self.filename)
 
     def mapping(self, value: Any, path: str, allowed: set[str]) -> dict[str, Any]:
         if not isinstance(value, dict):

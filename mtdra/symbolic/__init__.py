@@ -5,12 +5,13 @@ formulas into BDDs and ``build_game`` assembles the GR(1) game of a specificatio
 """
 
 from mtdra.symbolic.compiler import Compiler, IntTerm
-from mtdra.symbolic.encoding import Valuation, Value, VarTable
+from mtdra.symbolic.encoding import ORDERS, Valuation, Value, VarTable, variable_order
 from mtdra.symbolic.game import SymbolicGame, build_game
 from mtdra.symbolic.manager import BACKENDS, Manager, Node, make_manager, node_count
 
 __all__ = [
     "BACKENDS",
+    "ORDERS",
     "Compiler",
     "IntTerm",
     "Manager",
@@ -22,4 +23,5 @@ __all__ = [
     "build_game",
     "make_manager",
     "node_count",
+    "variable_order",
 ]

@@ -12,6 +12,9 @@ Encoding (the documented default, see docs/semantics.md):
 Variable order: the specification's declaration order, each variable's digits most significant
 first, and every BDD variable immediately followed by its next-step copy
 (``x_0, x_0', x_1, x_1', ...``). Dynamic reordering is off unless the manager was made with it.
+The alternative order ``"index"`` (see :func:`variable_order`) puts array elements with equal
+indices next to each other (``d[1][1], a[1][1], d[1][2], ...``), which keeps relations between
+arrays such as "some cell holds both players" linear instead of exponential.
 
 Valuations are ``dict[str, bool | int]`` from variable names to values (``bool`` for booleans,
 ``int`` for integers). "Smallest" means lexicographically smallest: variables in the order given
@@ -20,8 +23,10 @@ Valuations are ``dict[str, bool | int]`` from variable names to values (``bool``
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 
+from mtdra.errors import InputError
 from mtdra.spec.gr1spec import Variable
 from mtdra.symbolic.manager import Manager, Node
 
@@ -29,6 +34,26 @@ Value = bool | int
 Valuation = dict[str, Value]
 
 PRIME = "'"
+ORDERS = ("declaration", "index")
+
+
+def variable_order(variables: Sequence[Variable], order: str = "declaration") -> list[Variable]:
+    """The BDD declaration order of ``variables``: ``"declaration"`` keeps it; ``"index"``
+    sorts by array indices (scalars first), ties in declaration order. Raises ``InputError``
+    for another name."""
+    if order == "declaration":
+        return list(variables)
+    if order == "index":
+        return [v for _, v in sorted(enumerate(variables),
+                                     key=lambda item: (_indices(item[1].name), item[0]))]
+    raise InputError(
+        f"unknown variable order {order!r}", hint=f"choose one of: {', '.join(ORDERS)}"
+    )
+
+
+def _indices(name: str) -> tuple[int, ...]:
+    found = re.findall(r"\[(-?\d+)\]", name)
+    return tuple(int(k) for k in found)
 
 
 def _digit_names(variable: Variable) -> tuple[str, ...]:
@@ -40,20 +65,26 @@ def _digit_names(variable: Variable) -> tuple[str, ...]:
 class VarTable:
     """The BDD variables of a list of specification variables, declared in a fresh manager.
 
-    Construction declares every digit and its next-step copy in the documented order. All
+    ``variables`` is the spec order (used for valuations); ``bdd_order`` (default: the same)
+    is the order in which digits are declared, each followed by its next-step copy. All
     methods that take a variable name raise ``KeyError`` for a name not in the table.
     """
 
-    def __init__(self, manager: Manager, variables: Sequence[Variable]) -> None:
+    def __init__(
+        self,
+        manager: Manager,
+        variables: Sequence[Variable],
+        bdd_order: Sequence[Variable] | None = None,
+    ) -> None:
         self.manager = manager
         self.variables: tuple[Variable, ...] = tuple(variables)
         self._by_name: dict[str, Variable] = {v.name: v for v in self.variables}
         self._digits: dict[str, tuple[str, ...]] = {}
         order: list[str] = []
         for variable in self.variables:
-            digits = _digit_names(variable)
-            self._digits[variable.name] = digits
-            for digit in digits:
+            self._digits[variable.name] = _digit_names(variable)
+        for variable in self.variables if bdd_order is None else bdd_order:
+            for digit in self._digits[variable.name]:
                 order.extend((digit, digit + PRIME))
         manager.declare(*order)
         self.order: tuple[str, ...] = tuple(order)
@@ -183,22 +214,24 @@ class VarTable:
         in ascending order (see the module docstring)."""
         digits = self.digit_names(variables, primed)
         start = self._project(node & self.domain(variables, primed), digits)
-        false = self.manager.false
-
-        def walk(index: int, current: Node, bits: dict[str, bool]) -> Iterator[dict[str, bool]]:
-            if current == false:
-                return
-            if index == len(digits):
-                yield dict(bits)
-                return
-            digit = digits[index]
-            for bit in (False, True):
-                bits[digit] = bit
-                yield from walk(index + 1, self.manager.let({digit: bit}, current), bits)
-            del bits[digit]
-
-        for bits in walk(0, start, {}):
+        for bits in self._walk(digits, 0, start, {}):
             yield self._decode(bits, variables, primed)
+
+    def _walk(
+        self, digits: Sequence[str], index: int, current: Node, bits: dict[str, bool]
+    ) -> Iterator[dict[str, bool]]:
+        # A method, not a nested closure: a self-referencing closure holding BDD nodes would
+        # form a reference cycle, and dd.autoref complains when a cycle outlives its manager.
+        if current == self.manager.false:
+            return
+        if index == len(digits):
+            yield dict(bits)
+            return
+        digit = digits[index]
+        for bit in (False, True):
+            bits[digit] = bit
+            yield from self._walk(digits, index + 1, self.manager.let({digit: bit}, current), bits)
+        del bits[digit]
 
     def _decode(
         self, bits: Mapping[str, bool], variables: Sequence[Variable], primed: bool

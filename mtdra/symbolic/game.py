@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from mtdra.spec.ast import Expr
 from mtdra.spec.gr1spec import GR1Spec, Variable
 from mtdra.symbolic.compiler import Compiler
-from mtdra.symbolic.encoding import VarTable
+from mtdra.symbolic.encoding import VarTable, variable_order
 from mtdra.symbolic.manager import Manager, Node, make_manager
 
 
@@ -68,14 +68,18 @@ class SymbolicGame:
         return {k: int(v) for k, v in counts.items()}
 
 
-def build_game(spec: GR1Spec, backend: str = "cudd", reorder: bool = False) -> SymbolicGame:
-    """Encode ``spec`` in a fresh manager of ``backend`` (see ``make_manager``).
+def build_game(
+    spec: GR1Spec, backend: str = "cudd", reorder: bool = False, order: str = "declaration"
+) -> SymbolicGame:
+    """Encode ``spec`` in a fresh manager of ``backend`` (see ``make_manager``), declaring the
+    BDD variables in the named ``order`` (see ``variable_order``).
 
     Raises ``InputError`` for an unknown backend and ``SpecError`` for a formula that is not a
     well-typed core formula.
     """
+    bdd_order = variable_order(spec.variables, order)
     manager = make_manager(backend, reorder=reorder)
-    table = VarTable(manager, spec.variables)
+    table = VarTable(manager, spec.variables, bdd_order)
     compiler = Compiler(table)
 
     def conj(formulas: tuple[Expr, ...]) -> Node:

@@ -1,0 +1,55 @@
+"""``mtdra generate SCENARIO.yaml``: write the GR(1) specification of a grid scenario."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+from pathlib import Path
+from typing import Any
+
+from mtdra.errors import InputError
+from mtdra.scenario.generate import generate_int
+from mtdra.scenario.model import load_scenario
+from mtdra.spec import check_text
+
+
+def register(subparsers: Any) -> None:
+    parser = subparsers.add_parser(
+        "generate", help="write the GR(1) spec of a grid scenario",
+        description="Generate the specification (Eqs. 9-17 of the paper, defects fixed) of a "
+                    "scenario YAML file. Exit 0 on success, 2 on a bad scenario.")
+    parser.add_argument("scenario", help="scenario file (.yaml)")
+    parser.add_argument("-o", "--output", metavar="SPEC", help="write here instead of stdout")
+    parser.add_argument("--encoding", choices=["int", "onehot"], default="int",
+                        help="integer positions and phase (default), or the paper's one-hot "
+                             "propositions")
+    parser.set_defaults(func=run)
+
+
+def write_atomic(path: str | Path, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file, so no half-written file is left."""
+    target = Path(path)
+    try:
+        fd, tmp = tempfile.mkstemp(dir=target.parent or Path("."), prefix=f".{target.name}.")
+        with os.fdopen(fd, "w", encoding="utf-8") as handle:
+            handle.write(text)
+        os.replace(tmp, target)
+    except OSError as error:
+        raise InputError(f"cannot write {path}: {error}") from None
+
+
+def run(args: argparse.Namespace) -> int:
+    scenario = load_scenario(args.scenario)
+    if args.encoding == "onehot":
+        raise InputError("--encoding onehot is not generated yet; examples/paper_example1.gr1 "
+                         "holds the paper's Example 1 in one-hot form, written by hand")
+    text = generate_int(scenario)
+    # The generated text must pass our own checker; a failure here is a bug, not user error.
+    check_text(text, f"<generated from {args.scenario}>")
+    if args.output:
+        write_atomic(args.output, text)
+    else:
+        sys.stdout.write(text)
+    return 0

@@ -1,0 +1,141 @@
+"""``mtdra synth SPEC``: solve a GR(1) specification and write its strategy.
+
+Exit codes: 0 realizable, 1 unrealizable, 2 bad input. ``-o FILE`` is written (atomically)
+only when the spec is realizable; ``--counterstrategy FILE`` only when it is not.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, TextIO
+
+from mtdra.errors import InputError
+from mtdra.spec.gr1spec import GR1Spec, InitMode, Semantics
+
+EXIT_REALIZABLE = 0
+EXIT_UNREALIZABLE = 1
+
+
+@dataclass(frozen=True)
+class SynthOptions:
+    """What ``mtdra synth`` was asked to do, independent of argparse."""
+
+    semantics: Semantics = Semantics.MEALY
+    init: InitMode = InitMode.FORALL_EXISTS
+    backend: str = "cudd"
+    reorder: bool = False
+    order: str = "declaration"
+    output: str | None = None
+    symbolic: str | None = None
+    counterstrategy: str | None = None
+    verbose: bool = False
+
+
+def register(subparsers: Any) -> None:
+    parser = subparsers.add_parser(
+        "synth", help="solve a GR(1) spec and write its strategy",
+        description="Solve the GR(1) game of a specification. Exit 0 if it is realizable, "
+                    "1 if not, 2 on bad input.")
+    parser.add_argument("spec", help="specification file (.gr1)")
+    parser.add_argument("-o", "--output", metavar="FILE",
+                        help="write the explicit strategy (strategy.json) when realizable")
+    parser.add_argument("--semantics", choices=[s.value for s in Semantics], default="mealy",
+                        help="who sees whom within a step (default: mealy, as Slugs)")
+    parser.add_argument("--init", choices=[m.value for m in InitMode], default="forall-exists",
+                        help="quantification of the initial states (default: forall-exists)")
+    parser.add_argument("--counterstrategy", metavar="FILE",
+                        help="when unrealizable, write the environment's strategy as JSON")
+    parser.add_argument("--symbolic", metavar="FILE",
+                        help="when realizable, write the strategy as BDDs (dd JSON dump) and "
+                             "FILE.vars.json; for games too large to enumerate")
+    parser.add_argument("--backend", choices=["cudd", "autoref"], default="cudd",
+                        help="BDD library (default: cudd)")
+    parser.add_argument("--reorder", action="store_true",
+                        help="enable dynamic variable reordering (off by default)")
+    parser.add_argument("--order", choices=["declaration", "index"], default="declaration",
+                        help="BDD variable order: declaration order (default) or array "
+                             "elements with equal indices side by side")
+    parser.add_argument("-v", "--verbose", action="store_true",
+                        help="also print BDD sizes of every part and the losing play")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from mtdra.inputs import load_spec_or_scenario
+
+    spec = load_spec_or_scenario(args.spec)
+    options = SynthOptions(
+        semantics=Semantics(args.semantics),
+        init=InitMode(args.init),
+        backend=args.backend,
+        reorder=args.reorder,
+        order=args.order,
+        output=args.output,
+        symbolic=args.symbolic,
+        counterstrategy=args.counterstrategy,
+        verbose=args.verbose,
+    )
+    return synth(spec, options, sys.stdout)
+
+
+def synth(spec: GR1Spec, options: SynthOptions, out: TextIO) -> int:
+    """Solve ``spec``, report on ``out``, write the requested files; return the exit code."""
+    import time
+
+    from mtdra.gr1 import counterstrategy, dump_symbolic, extract, solve
+    from mtdra.strategy import write_text_atomic
+
+    if options.output is not None and options.output == options.counterstrategy:
+        raise InputError("-o and --counterstrategy name the same file")
+    solution = solve(spec, options.semantics, options.init, options.backend, options.reorder,
+                     early_stop=options.counterstrategy is None, order=options.order)
+    stats = solution.stats
+    env_bits = sum(v.bits for v in spec.env_vars)
+    sys_bits = sum(v.bits for v in spec.sys_vars)
+    out.write(f"spec: {spec.name or spec.filename or '<unnamed>'}\n")
+    out.write(f"semantics: {options.semantics.value}, init: {options.init.value}, "
+              f"backend: {options.backend}{' (reordering)' if options.reorder else ''}, "
+              f"order: {options.order}\n")
+    out.write(f"variables: {len(spec.env_vars)} env ({env_bits} bits), "
+              f"{len(spec.sys_vars)} sys ({sys_bits} bits)\n")
+    if options.verbose:
+        for v in spec.variables:
+            out.write(f"  {v.owner.value} {v.name} : {v.type_text()}\n")
+    nodes = stats.nodes
+    out.write(f"BDD nodes: env_trans {nodes['env_trans']}, sys_trans {nodes['sys_trans']}, "
+              f"winning {nodes['winning']}, manager {nodes['manager']}\n")
+    if options.verbose:
+        for name, count in nodes.items():
+            out.write(f"  {name}: {count}\n")
+    out.write(f"iterations: z {stats.z_iterations}, y {stats.y_iterations}, "
+              f"x {stats.x_iterations}"
+              f"{'' if solution.complete else ' (stopped early: initial condition lost)'}\n")
+    seconds = dict(stats.seconds)
+    if solution.realizable:
+        if options.output is not None:
+            started = time.perf_counter()
+            strategy = extract(solution)
+            strategy.write(options.output)
+            seconds["extract"] = time.perf_counter() - started
+            out.write(f"strategy: {len(strategy.states)} states, "
+                      f"{len(strategy.transitions)} transitions -> {options.output}\n")
+        if options.symbolic is not None:
+            started = time.perf_counter()
+            files = dump_symbolic(solution, options.symbolic)
+            seconds["symbolic"] = time.perf_counter() - started
+            out.write(f"symbolic strategy -> {files[0]}, {files[1]}\n")
+    elif options.counterstrategy is not None:
+        started = time.perf_counter()
+        counter = counterstrategy(solution)
+        write_text_atomic(Path(options.counterstrategy), counter.to_json())
+        seconds["counterstrategy"] = time.perf_counter() - started
+        out.write(f"counterstrategy: {len(counter.steps)} states -> "
+                  f"{options.counterstrategy}\n")
+        out.write("a losing play of the system:\n")
+        out.write(counter.play_table() + "\n")
+    out.write("time: " + ", ".join(f"{k} {v:.3f}s" for k, v in seconds.items()) + "\n")
+    out.write("realizable\n" if solution.realizable else "unrealizable\n")
+    return EXIT_REALIZABLE if solution.realizable else EXIT_UNREALIZABLE

@@ -1,0 +1,30 @@
+"""Reading what a command is given: a spec file (.gr1), or a scenario (.yaml, .yml) that is
+turned into a spec on the fly with the integer encoding."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from mtdra.spec import GR1Spec, parse_spec, read_source
+
+SCENARIO_SUFFIXES = (".yaml", ".yml")
+
+
+def is_scenario(path: str | Path) -> bool:
+    return Path(path).suffix.lower() in SCENARIO_SUFFIXES
+
+
+def spec_text(path: str | Path) -> str:
+    """The spec text of ``path``: the file itself, or the spec generated from a scenario."""
+    if is_scenario(path):
+        from mtdra.scenario.generate import generate_int
+        from mtdra.scenario.model import load_scenario
+
+        return generate_int(load_scenario(path))
+    return read_source(path)
+
+
+def load_spec_or_scenario(path: str | Path) -> GR1Spec:
+    name = str(path)
+    label = f"<generated from {name}>" if is_scenario(path) else name
+    return parse_spec(spec_text(path), label)

@@ -1,0 +1,133 @@
+"""An explicit finite-state strategy and its JSON form, ``strategy.json`` version 1.
+
+The model knows nothing of BDDs. A state is a full valuation of the specification's variables
+plus the index of the system goal being pursued (``memory``); from each state there is one
+transition per legal next valuation of the environment variables, leading to the state that
+holds the system's answer. Under Moore semantics all transitions leaving one state agree on the
+system variables' values.
+
+The JSON form is fixed by the project (common.md) and validated by
+``mtdra/schema/strategy.schema.json``: keys in the documented order, ``indent=1``, a trailing
+newline, ids in breadth-first order from the sorted initial states, transitions sorted by
+(from, inputs). :meth:`ExplicitStrategy.to_json` is deterministic: equal strategies give
+byte-identical text.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+FORMAT = "mtdra-strategy"
+VERSION = 1
+
+Value = bool | int
+
+
+@dataclass(frozen=True, slots=True)
+class StrategyVariable:
+    """A variable as recorded in a strategy: ``owner`` is "env" or "sys"."""
+
+    name: str
+    owner: str
+    is_bool: bool
+    lo: int = 0
+    hi: int = 1
+    auxiliary: bool = False
+
+    def to_dict(self) -> dict[str, Any]:
+        if self.is_bool:
+            return {"name": self.name, "owner": self.owner, "type": "bool",
+                    "auxiliary": self.auxiliary}
+        return {"name": self.name, "owner": self.owner, "type": "int", "lo": self.lo,
+                "hi": self.hi, "auxiliary": self.auxiliary}
+
+
+@dataclass(frozen=True, slots=True)
+class StrategyState:
+    """``values`` lists every variable's value in variable order."""
+
+    id: int
+    values: tuple[Value, ...]
+    memory: int
+
+
+@dataclass(frozen=True, slots=True)
+class StrategyTransition:
+    """``inputs`` lists the environment variables' next values in variable order."""
+
+    source: int
+    inputs: tuple[Value, ...]
+    target: int
+
+
+@dataclass(frozen=True, slots=True)
+class ExplicitStrategy:
+    """A complete explicit strategy; see the module docstring for the meaning of each part."""
+
+    spec_name: str | None
+    spec_filename: str | None
+    spec_text: str
+    semantics: str
+    init: str
+    variables: tuple[StrategyVariable, ...]
+    goals: tuple[str | None, ...]
+    initial: tuple[int, ...]
+    states: tuple[StrategyState, ...]
+    transitions: tuple[StrategyTransition, ...]
+
+    @property
+    def env_variables(self) -> tuple[StrategyVariable, ...]:
+        return tuple(v for v in self.variables if v.owner == "env")
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON object, keys in the documented order."""
+        names = [v.name for v in self.variables]
+        env_names = [v.name for v in self.env_variables]
+        return {
+            "format": FORMAT,
+            "version": VERSION,
+            "spec": {"name": self.spec_name, "filename": self.spec_filename,
+                     "text": self.spec_text},
+            "semantics": self.semantics,
+            "init": self.init,
+            "variables": [v.to_dict() for v in self.variables],
+            "goals": [{"index": k, "name": name} for k, name in enumerate(self.goals)],
+            "initial": list(self.initial),
+            "states": [
+                {"id": s.id, "values": dict(zip(names, s.values, strict=True)),
+                 "memory": s.memory}
+                for s in self.states
+            ],
+            "transitions": [
+                {"from": t.source, "inputs": dict(zip(env_names, t.inputs, strict=True)),
+                 "to": t.target}
+                for t in self.transitions
+            ],
+        }
+
+    def to_json(self) -> str:
+        """``strategy.json`` text: ``indent=1``, keys in order, trailing newline."""
+        return json.dumps(self.to_dict(), indent=1, sort_keys=False) + "\n"
+
+    def write(self, path: str | os.PathLike[str]) -> None:
+        """Write :meth:`to_json` to ``path`` atomically (a temporary file, then a rename)."""
+        write_text_atomic(Path(path), self.to_json())
+
+
+def write_text_atomic(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` so that readers see either the old file or the whole new one."""
+    directory = path.parent if str(path.parent) else Path(".")
+    handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", dir=directory)
+    try:
+        with os.fdopen(handle, "w", encoding="utf-8", newline="\n") as stream:
+            stream.write(text)
+        os.chmod(temporary, 0o644)
+        os.replace(temporary, path)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
