@@ -165,14 +165,15 @@ def _read_states(
     return states
 
 
-def _read_initial(entries: Sequence[object], states: Mapping[int, StrategyState]) -> tuple[int, ...]:
+def _read_initial(
+    entries: Sequence[object], states: Mapping[int, StrategyState]
+) -> tuple[int, ...]:
     initial: list[int] = []
     for k, entry in enumerate(entries):
-        _state_id(entry, states, f"initial[{k}]")
-        assert type(entry) is int
-        if entry in initial:
-            raise InputError(f"initial[{k}]: state {entry} is listed twice")
-        initial.append(entry)
+        state_id = _state_id(entry, states, f"initial[{k}]")
+        if state_id in initial:
+            raise InputError(f"initial[{k}]: state {state_id} is listed twice")
+        initial.append(state_id)
     return tuple(initial)
 
 

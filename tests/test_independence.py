@@ -1,0 +1,99 @@
+"""The verifier must not trust the solver it checks, and the package must not pull in the
+top-level ``verify`` and ``exporters`` packages.
+
+Checked two ways: by importing in a fresh interpreter and looking at ``sys.modules``, and by
+reading every ``import`` statement in ``verify/`` (which also catches imports inside functions).
+"""
+
+from __future__ import annotations
+
+import ast
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import verify
+
+FORBIDDEN_IN_VERIFY = ("mtdra.gr1", "mtdra.symbolic", "mtdra.strategy", "dd")
+VERIFY_DIR = Path(verify.__file__).parent
+
+
+def _modules_after(code: str) -> set[str]:
+    """The module names loaded after running ``code`` in a fresh interpreter."""
+    script = code + "\nimport json, sys\nprint(json.dumps(sorted(sys.modules)))\n"
+    done = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, check=True
+    )
+    return set(json.loads(done.stdout.splitlines()[-1]))
+
+
+def _is_forbidden(module: str, forbidden: tuple[str, ...]) -> bool:
+    return any(module == f or module.startswith(f + ".") for f in forbidden)
+
+
+def _verify_modules() -> list[str]:
+    return sorted(f"verify.{p.stem}" for p in VERIFY_DIR.glob("*.py") if p.stem != "__init__")
+
+
+def test_importing_every_verify_module_loads_no_solver_code() -> None:
+    modules = _verify_modules()
+    assert "verify.strategy_check" in modules and "verify.explicit_solver" in modules
+    # The CLI also loads the spec parser when it runs; load it here too.
+    code = "\n".join(f"import {m}" for m in [*modules, "mtdra.spec"])
+    loaded = _modules_after(code)
+    assert "verify.strategy_check" in loaded  # the imports did happen
+    bad = sorted(m for m in loaded if _is_forbidden(m, FORBIDDEN_IN_VERIFY))
+    assert bad == []
+
+
+def test_running_the_verifier_cli_loads_no_solver_code(tmp_path: Path) -> None:
+    strategy = tmp_path / "s.json"
+    strategy.write_text("{}", encoding="utf-8")
+    code = (
+        "import verify.cli\n"
+        f"assert verify.cli.main([{str(strategy)!r}]) == 2\n"
+    )
+    loaded = _modules_after(code)
+    assert sorted(m for m in loaded if _is_forbidden(m, FORBIDDEN_IN_VERIFY)) == []
+
+
+def test_no_import_statement_in_verify_names_the_solver() -> None:
+    offenders: list[str] = []
+    files = sorted(VERIFY_DIR.glob("*.py"))
+    assert len(files) >= 5
+    for path in files:
+        tree = ast.parse(path.read_text(encoding="utf-8"), str(path))
+        for node in ast.walk(tree):
+            names: list[str] = []
+            if isinstance(node, ast.Import):
+                names = [alias.name for alias in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.module is not None:
+                names = [node.module] + [f"{node.module}.{a.name}" for a in node.names]
+            elif isinstance(node, ast.Call) and getattr(node.func, "id", None) == "__import__":
+                names = ["__import__"]
+            elif isinstance(node, ast.Attribute) and node.attr == "import_module":
+                names = ["importlib.import_module"]
+            dynamic = ("__import__", "importlib")
+            offenders += [
+                f"{path.name}:{getattr(node, 'lineno', '?')}: {n}"
+                for n in names
+                if _is_forbidden(n, FORBIDDEN_IN_VERIFY) or n.startswith(dynamic)
+            ]
+    assert offenders == []
+
+
+def test_the_forbidden_list_would_catch_a_solver_import() -> None:
+    # Guard against a check that cannot fail: importing the solver does load these modules.
+    loaded = _modules_after(
+        "from mtdra.gr1 import solve\nfrom mtdra.spec import parse_spec\n"
+        "solve(parse_spec('spec s\\nsys y : bool\\nguarantee G F y\\n'))"
+    )
+    assert {"mtdra.gr1", "mtdra.symbolic", "dd"} <= loaded
+
+
+def test_importing_mtdra_loads_neither_verify_nor_exporters() -> None:
+    # The library proper; the command line may load ``verify.command`` lazily for a subcommand.
+    loaded = _modules_after("import mtdra, mtdra.spec, mtdra.gr1, mtdra.strategy")
+    assert "mtdra.gr1" in loaded
+    assert sorted(m for m in loaded if _is_forbidden(m, ("verify", "exporters"))) == []

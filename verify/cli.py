@@ -1,0 +1,98 @@
+"""``mtdra-verify strategy.json [--spec SPEC] [--json]``: re-check a strategy independently.
+
+The spec is the one embedded in the strategy file (``spec.text``) unless ``--spec`` names a
+file. The strategy is checked against every environment (see ``verify.strategy_check``).
+Exit codes: 0 verified, 1 violated (a counterexample is printed), 2 bad input (the error is
+printed as ``file: error: ...``, without a traceback).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from mtdra.errors import InputError, MtdraError, Span
+from mtdra.spec.gr1spec import GR1Spec
+from verify.report import CheckResult
+from verify.strategy_check import check_strategy
+from verify.strategy_file import read_spec_source
+
+EXIT_VERIFIED = 0
+EXIT_VIOLATED = 1
+EXIT_BAD_INPUT = 2
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The arguments shared by ``mtdra-verify`` and ``mtdra verify``."""
+    parser.add_argument("strategy", help="strategy.json written by `mtdra synth`")
+    parser.add_argument(
+        "--spec", metavar="SPEC",
+        help="check against this spec file instead of the text embedded in the strategy",
+    )
+    parser.add_argument("--json", action="store_true", help="print the verdict as JSON")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Check one strategy and print the verdict; MtdraError on bad input."""
+    result = verify_file(Path(args.strategy), None if args.spec is None else Path(args.spec))
+    if args.json:
+        sys.stdout.write(json.dumps(result.to_json(), indent=1) + "\n")
+    else:
+        sys.stdout.write(result.report() + "\n")
+    return EXIT_VERIFIED if result.ok else EXIT_VIOLATED
+
+
+def verify_file(strategy_path: Path, spec_path: Path | None = None) -> CheckResult:
+    """Load a strategy file and its spec (embedded, or ``spec_path``) and check it."""
+    where = str(strategy_path)
+    try:
+        text = strategy_path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as error:
+        raise InputError(f"cannot read {where}: {error}") from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as error:
+        span = Span(error.lineno, error.colno, error.lineno, error.colno + 1)
+        raise InputError(
+            f"not valid JSON: {error.msg}", span, filename=where, source=text
+        ) from None
+    try:
+        spec = _load_spec(data, spec_path, where)
+        return check_strategy(data, spec)
+    except InputError as error:
+        raise error.located(where, None) from None
+
+
+def _load_spec(data: object, spec_path: Path | None, where: str) -> GR1Spec:
+    # The parser comes from mtdra.spec, which knows nothing of the solver.
+    from mtdra.spec import load_spec, parse_spec
+
+    if spec_path is not None:
+        return load_spec(spec_path)
+    source = read_spec_source(data)
+    if not source.text.strip():
+        raise InputError("spec.text: the strategy embeds no spec text; pass --spec SPEC")
+    return parse_spec(source.text, source.filename or f"{where}:spec.text")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(
+        prog="mtdra-verify",
+        description="Check a strategy against its GR(1) spec, for every environment.",
+    )
+    add_arguments(parser)
+    args = parser.parse_args(argv)
+    try:
+        return run(args)
+    except MtdraError as error:
+        sys.stderr.write(f"{error}\n")
+        return EXIT_BAD_INPUT
+    except BrokenPipeError:
+        return EXIT_VERIFIED
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

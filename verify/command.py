@@ -1,0 +1,21 @@
+"""``mtdra verify``: the verifier as a subcommand of ``mtdra`` (same arguments as
+``mtdra-verify``). The lead adds this module to ``mtdra.cli.COMMAND_MODULES``."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from verify.cli import add_arguments, run
+
+
+def register(subparsers: Any) -> None:
+    """Add the ``verify`` subcommand; its ``func`` returns 0 verified, 1 violated and raises
+    MtdraError on bad input (``mtdra.cli.run`` turns that into exit code 2)."""
+    parser: argparse.ArgumentParser = subparsers.add_parser(
+        "verify",
+        help="check a strategy.json against its spec, independently of the solver",
+        description="Check a strategy against its GR(1) spec, for every environment.",
+    )
+    add_arguments(parser)
+    parser.set_defaults(func=run)

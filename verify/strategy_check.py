@@ -1,0 +1,332 @@
+"""Check a strategy (strategy.json) against a spec, for every possible environment.
+
+The product of the strategy with an arbitrary environment is explored explicitly. From a
+strategy state the environment may make any *legal* move: a valuation ``x'`` of its variables,
+within their domains, satisfying every environment safety part on (state, x'). The checks, in
+the order they are reported:
+
+1. initial states: each satisfies the environment and the system init parts, and together they
+   meet the strategy's recorded init mode (FORALL_EXISTS: every env valuation allowed by the
+   env init is the env part of some initial state; FORALL_FORALL: every joint valuation allowed
+   by both init parts is an initial state; EXISTS_FORALL: additionally all initial states agree
+   on the system's values; EXISTS_EXISTS: there is an initial state). Under the FORALL modes
+   and EXISTS_FORALL an unsatisfiable env init allows no initial states at all.
+2. by breadth-first search from the initial states, so that the trace reported is a shortest
+   one: every legal environment move has a transition (else a *dead end*), and its target
+   satisfies every system safety part on (state, target); under Moore, all transitions for
+   legal moves out of one state agree on the system's values. A state with no legal
+   environment move ends the play (the environment broke its assumptions; the system wins).
+3. liveness: no infinite play of the product meets every environment liveness part infinitely
+   often yet some system liveness part only finitely often.
+
+Memory values are not trusted; they only tell states apart. Transitions for illegal
+environment moves and unreachable states are ignored: no play uses them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+from mtdra.spec.ast import BoolConst, Side
+from mtdra.spec.gr1spec import GR1Part, GR1Spec, InitMode, Kind, Semantics
+from verify.evaluate import Valuation, Value, holds
+from verify.graph import shortest_path, strongly_connected_components
+from verify.report import CheckResult, Counterexample, Pairs, TraceStep, ViolationKind
+from verify.strategy_file import StrategyFile, StrategyState, read_strategy
+from verify.valuations import all_valuations, format_valuation, part_label
+
+
+def check_strategy(data: object, spec: GR1Spec) -> CheckResult:
+    """Verify the strategy ``data`` (parsed strategy.json) against ``spec``.
+
+    Raises InputError (with the JSON key path) if ``data`` is malformed or disagrees with
+    ``spec`` on the variables or goals; returns a CheckResult otherwise, verified or with a
+    counterexample.
+    """
+    strategy = read_strategy(data, spec)
+    return check_strategy_file(strategy, spec)
+
+
+def check_strategy_file(strategy: StrategyFile, spec: GR1Spec) -> CheckResult:
+    """Verify an already-read strategy against ``spec`` (see ``check_strategy``)."""
+    product = _Product(spec, strategy)
+    exploration = _Exploration(depth={}, parent={}, edges=[])
+    violation = _check_initial(product)
+    if violation is None:
+        exploration, violation = _explore(product)
+    if violation is None:
+        violation = _check_liveness(product, exploration)
+    return CheckResult(
+        counterexample=violation,
+        states=len(exploration.depth),
+        transitions=len(exploration.edges),
+        semantics=strategy.semantics.value,
+        init=strategy.init.value,
+    )
+
+
+@dataclass
+class _Edge:
+    source: int
+    target: int
+    env_live: int
+    """Bit i set: environment liveness part i holds on this transition."""
+    sys_live: int
+    """Bit j set: system liveness part j holds on this transition."""
+
+
+@dataclass
+class _Exploration:
+    depth: dict[int, int]
+    parent: dict[int, int | None]
+    edges: list[_Edge]
+
+
+class _Product:
+    """The spec's parts and the strategy, prepared for the checks."""
+
+    def __init__(self, spec: GR1Spec, strategy: StrategyFile) -> None:
+        self.spec = spec
+        self.strategy = strategy
+        self.env_names = [v.name for v in spec.env_vars]
+        self.names = [v.name for v in spec.variables]
+        self.env_valuations = all_valuations(spec.env_vars)
+        self.env_init = spec.parts_of(Side.ASSUME, Kind.INIT)
+        self.sys_init = spec.parts_of(Side.GUARANTEE, Kind.INIT)
+        self.env_safety = spec.parts_of(Side.ASSUME, Kind.SAFETY)
+        self.sys_safety = spec.parts_of(Side.GUARANTEE, Kind.SAFETY)
+        true = GR1Part(Side.ASSUME, Kind.LIVENESS, "true", BoolConst(True))
+        self.env_live = spec.parts_of(Side.ASSUME, Kind.LIVENESS) or (true,)
+        self.sys_live = spec.parts_of(Side.GUARANTEE, Kind.LIVENESS)
+
+    def label(self, part: GR1Part) -> str:
+        return part_label(self.spec, part)
+
+    def env_part(self, values: Valuation) -> dict[str, Value]:
+        return {n: values[n] for n in self.env_names}
+
+    def sys_part(self, values: Valuation) -> tuple[Value, ...]:
+        return tuple(values[v.name] for v in self.spec.sys_vars)
+
+    def step(self, state: StrategyState) -> TraceStep:
+        return TraceStep(state.id, state.memory, tuple((n, state.values[n]) for n in self.names))
+
+    def trace(self, exploration: _Exploration, state_id: int) -> tuple[TraceStep, ...]:
+        """The BFS-tree path from an initial state to ``state_id``."""
+        path = [state_id]
+        previous = exploration.parent[state_id]
+        while previous is not None:
+            path.append(previous)
+            previous = exploration.parent[previous]
+        return tuple(self.step(self.strategy.states[s]) for s in reversed(path))
+
+    def env_init_holds(self, env: Valuation) -> GR1Part | None:
+        """The first env init part ``env`` violates, None if all hold."""
+        return next((p for p in self.env_init if not holds(p.formula, env)), None)
+
+    def sys_init_holds(self, values: Valuation) -> GR1Part | None:
+        return next((p for p in self.sys_init if not holds(p.formula, values)), None)
+
+    def legal_moves(self, values: Valuation) -> list[dict[str, Value]]:
+        return [
+            x for x in self.env_valuations
+            if all(holds(p.formula, values, x) for p in self.env_safety)
+        ]
+
+
+def _pairs(valuation: Valuation, names: Sequence[str]) -> Pairs:
+    return tuple((n, valuation[n]) for n in names)
+
+
+def _check_initial(product: _Product) -> Counterexample | None:
+    strategy = product.strategy
+    initial = [strategy.states[i] for i in strategy.initial]
+    for state in initial:
+        for failed, what in (
+            (product.env_init_holds(product.env_part(state.values)), "environment"),
+            (product.sys_init_holds(state.values), "system"),
+        ):
+            if failed is not None:
+                label = product.label(failed)
+                return Counterexample(
+                    ViolationKind.INIT, label, 0,
+                    f"initial state {state.id} violates {label} ({what} init)",
+                    (product.step(state),),
+                )
+    env_allowed = [x for x in product.env_valuations if product.env_init_holds(x) is None]
+    mode = strategy.init
+
+    def uncovered(message: str, env: Valuation | None) -> Counterexample:
+        inputs = None if env is None else _pairs(env, product.env_names)
+        return Counterexample(ViolationKind.INIT, None, 0, message, (), (), inputs)
+
+    if env_allowed and not initial:
+        return uncovered(
+            f"no initial states, though the environment init is satisfiable ({mode.value})",
+            env_allowed[0],
+        )
+    if mode is InitMode.EXISTS_EXISTS and not initial:
+        return uncovered("no initial states (exists-exists needs one)", None)
+    if mode in (InitMode.FORALL_EXISTS, InitMode.EXISTS_FORALL):
+        covered = {tuple(s.values[n] for n in product.env_names) for s in initial}
+        for env in env_allowed:
+            if tuple(env[n] for n in product.env_names) not in covered:
+                return uncovered(
+                    f"the initial environment valuation {format_valuation(env)} has no "
+                    f"initial state ({mode.value})",
+                    env,
+                )
+    if mode is InitMode.EXISTS_FORALL:
+        answers = {product.sys_part(s.values) for s in initial}
+        if len(answers) > 1:
+            first, *rest = initial
+            other = next(s for s in rest if product.sys_part(s.values) != product.sys_part(
+                first.values))
+            return Counterexample(
+                ViolationKind.INIT, None, 0,
+                f"initial states {first.id} and {other.id} differ in the system's values, "
+                "but exists-forall needs one system valuation for every environment start",
+                (product.step(first),),
+            )
+    if mode is InitMode.FORALL_FORALL:
+        present = {tuple(s.values[n] for n in product.names) for s in initial}
+        for env in env_allowed:
+            for sys_values in all_valuations(product.spec.sys_vars):
+                joint = {**env, **sys_values}
+                if product.sys_init_holds(joint) is not None:
+                    continue
+                if tuple(joint[n] for n in product.names) not in present:
+                    return uncovered(
+                        f"the joint initial valuation {format_valuation(joint, product.names)} "
+                        "satisfies both init parts but is no initial state (forall-forall)",
+                        env,
+                    )
+    return None
+
+
+def _explore(product: _Product) -> tuple[_Exploration, Counterexample | None]:
+    """Breadth-first search of the product; the first violation found has a shortest trace."""
+    strategy = product.strategy
+    exploration = _Exploration(depth={}, parent={}, edges=[])
+    queue: list[int] = []
+    for state_id in strategy.initial:
+        exploration.depth[state_id] = 0
+        exploration.parent[state_id] = None
+        queue.append(state_id)
+    head = 0
+    while head < len(queue):
+        source = strategy.states[queue[head]]
+        head += 1
+        depth = exploration.depth[source.id]
+        answers: dict[tuple[Value, ...], dict[str, Value]] = {}
+        for env in product.legal_moves(source.values):
+            inputs = tuple(env[n] for n in product.env_names)
+            transition = strategy.transitions.get((source.id, inputs))
+            if transition is None:
+                return exploration, Counterexample(
+                    ViolationKind.DEAD_END, None, depth + 1,
+                    f"dead end at step {depth + 1}: state {source.id} has no transition for "
+                    f"the legal environment move {format_valuation(env) or '(no inputs)'}",
+                    product.trace(exploration, source.id),
+                    inputs=_pairs(env, product.env_names),
+                )
+            target = strategy.states[transition.target]
+            for part in product.sys_safety:
+                if not holds(part.formula, source.values, target.values):
+                    label = product.label(part)
+                    return exploration, Counterexample(
+                        ViolationKind.SAFETY, label, depth + 1,
+                        f"{label} violated at step {depth + 1} "
+                        f"(transitions[{transition.index}], state {source.id} -> {target.id})",
+                        (*product.trace(exploration, source.id), product.step(target)),
+                    )
+            answers.setdefault(product.sys_part(target.values), env)
+            exploration.edges.append(_Edge(
+                source.id, target.id,
+                _mask(product.env_live, source.values, target.values),
+                _mask(product.sys_live, source.values, target.values),
+            ))
+            if target.id not in exploration.depth:
+                exploration.depth[target.id] = depth + 1
+                exploration.parent[target.id] = source.id
+                queue.append(target.id)
+        if strategy.semantics is Semantics.MOORE and len(answers) > 1:
+            first, second = list(answers.values())[:2]
+            return exploration, Counterexample(
+                ViolationKind.MOORE, None, depth + 1,
+                f"at step {depth + 1} the system's next values depend on the environment's "
+                f"(moore): state {source.id} answers {format_valuation(first)} and "
+                f"{format_valuation(second)} differently",
+                product.trace(exploration, source.id),
+            )
+    return exploration, None
+
+
+def _mask(parts: Sequence[GR1Part], now: Valuation, then: Valuation) -> int:
+    return sum(1 << k for k, part in enumerate(parts) if holds(part.formula, now, then))
+
+
+def _check_liveness(product: _Product, exploration: _Exploration) -> Counterexample | None:
+    """Find a play meeting every assumption infinitely often but some goal finitely often.
+
+    Why this is exact: an infinite play's transitions taken infinitely often form a strongly
+    connected set of edges, all inside one SCC of any subgraph that contains them. A play
+    violates goal j (while meeting every assumption) iff from some point on it avoids the
+    edges satisfying Js_j and takes edges satisfying each Je_i infinitely often. So remove the
+    Js_j edges; if an SCC of what remains has an internal edge satisfying Je_i for every i,
+    a closed walk through the SCC that passes one such edge for each i is a violating cycle
+    (the SCC is strongly connected, so such a walk exists); conversely a violating play's
+    recurring edges lie in one such SCC. Note that the SCCs of the *whole* graph would not do:
+    an SCC may contain Js_j edges and still a cycle avoiding them.
+    """
+    everyone = (1 << len(product.env_live)) - 1
+    nodes = sorted(exploration.depth)
+    for j, goal in enumerate(product.sys_live):
+        edges = [e for e in exploration.edges if not e.sys_live >> j & 1]
+        successors: dict[int, list[int]] = {}
+        for e in edges:
+            successors.setdefault(e.source, []).append(e.target)
+        for component in strongly_connected_components(nodes, successors):
+            inside = [e for e in edges if e.source in component and e.target in component]
+            met = 0
+            for e in inside:
+                met |= e.env_live
+            if inside and met == everyone:
+                return _lasso(product, exploration, component, inside, goal)
+    return None
+
+
+def _lasso(
+    product: _Product,
+    exploration: _Exploration,
+    component: frozenset[int],
+    inside: list[_Edge],
+    goal: GR1Part,
+) -> Counterexample:
+    entry = min(component, key=lambda s: (exploration.depth[s], s))
+    stem = product.trace(exploration, entry)
+    within: dict[int, list[int]] = {}
+    for e in inside:
+        within.setdefault(e.source, []).append(e.target)
+    walk = [entry]
+    for i in range(len(product.env_live)):
+        edge = next(e for e in inside if e.env_live >> i & 1)
+        walk.extend(_path(walk[-1], edge.source, within)[1:])
+        walk.append(edge.target)
+    walk.extend(_path(walk[-1], entry, within)[1:])
+    states = product.strategy.states
+    cycle = tuple(product.step(states[s]) for s in walk[1:])
+    label = product.label(goal)
+    return Counterexample(
+        ViolationKind.LIVENESS, label, None,
+        f"liveness: {label} is never met on a cycle that meets every assumption "
+        f"(the cycle starts at step {len(stem) - 1})",
+        stem, cycle,
+    )
+
+
+def _path(start: int, goal: int, successors: Mapping[int, Sequence[int]]) -> list[int]:
+    path = shortest_path([start], successors, lambda node: node == goal)
+    assert path is not None, "the nodes lie in one strongly connected component"
+    return path
