@@ -27,7 +27,7 @@ class SynthOptions:
     init: InitMode = InitMode.FORALL_EXISTS
     backend: str = "cudd"
     reorder: bool = False
-    order: str = "declaration"
+    order: str = "index"
     output: str | None = None
     symbolic: str | None = None
     counterstrategy: str | None = None
@@ -55,9 +55,10 @@ def register(subparsers: Any) -> None:
                         help="BDD library (default: cudd)")
     parser.add_argument("--reorder", action="store_true",
                         help="enable dynamic variable reordering (off by default)")
-    parser.add_argument("--order", choices=["declaration", "index"], default="declaration",
-                        help="BDD variable order: declaration order (default) or array "
-                             "elements with equal indices side by side")
+    parser.add_argument("--order", choices=["declaration", "index"], default="index",
+                        help="BDD variable order: array elements with equal indices side by "
+                             "side (default; the same as declaration order for a spec without "
+                             "arrays), or plain declaration order")
     parser.add_argument("-v", "--verbose", action="store_true",
                         help="also print BDD sizes of every part and the losing play")
     parser.set_defaults(func=run)

@@ -148,7 +148,7 @@ def solve(
     *,
     early_stop: bool = True,
     warm_start: bool = True,
-    order: str = "declaration",
+    order: str = "index",
 ) -> Solution:
     """Solve the GR(1) game of ``spec`` under the given semantics and initial-condition mode.
 
