@@ -82,6 +82,12 @@ def run(args: argparse.Namespace) -> int:
     return synth(spec, options, sys.stdout)
 
 
+def _progress_line(text: str) -> None:
+    """Progress of a long solve, on standard error so that standard output stays the report."""
+    sys.stderr.write(f"progress: {text}\n")
+    sys.stderr.flush()
+
+
 def synth(spec: GR1Spec, options: SynthOptions, out: TextIO) -> int:
     """Solve ``spec``, report on ``out``, write the requested files; return the exit code."""
     import time
@@ -92,7 +98,8 @@ def synth(spec: GR1Spec, options: SynthOptions, out: TextIO) -> int:
     if options.output is not None and options.output == options.counterstrategy:
         raise InputError("-o and --counterstrategy name the same file")
     solution = solve(spec, options.semantics, options.init, options.backend, options.reorder,
-                     early_stop=options.counterstrategy is None, order=options.order)
+                     early_stop=options.counterstrategy is None, order=options.order,
+                     progress=_progress_line if options.verbose else None)
     stats = solution.stats
     env_bits = sum(v.bits for v in spec.env_vars)
     sys_bits = sum(v.bits for v in spec.sys_vars)

@@ -22,6 +22,7 @@ while building ``y[j][r]``; ``y[j][r] = ∨_i x[j][r][i]``.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from mtdra.errors import SpecError
@@ -149,6 +150,7 @@ def solve(
     early_stop: bool = True,
     warm_start: bool = True,
     order: str = "index",
+    progress: Callable[[str], None] | None = None,
 ) -> Solution:
     """Solve the GR(1) game of ``spec`` under the given semantics and initial-condition mode.
 
@@ -156,6 +158,7 @@ def solve(
     current z (z only shrinks, so it would fail for W too); such a Solution is not ``complete``.
     ``warm_start`` reuses the x fixpoints of the previous z iteration (see ``_x_fixpoint``).
     ``order`` names the BDD variable order (``mtdra.symbolic.variable_order``).
+    ``progress``, if given, is called with a one-line report after each z iteration.
     Raises ``SpecError`` (Moore with ρs reading x') and ``InputError`` (unknown backend).
     """
     if semantics is Semantics.MOORE:
@@ -168,6 +171,10 @@ def solve(
     z = game.domain
     while True:
         new_z = solver.z_step(z)
+        if progress is not None:
+            progress(f"z iteration {solver.z_iterations}: {node_count(new_z)} nodes, "
+                     f"y {solver.y_iterations}, x {solver.x_iterations}, "
+                     f"{time.perf_counter() - built:.1f}s")
         if new_z == z:
             break
         z = new_z
