@@ -49,7 +49,7 @@ def _compare(spec: GR1Spec, semantics: Semantics, backend: str) -> None:
 
 @pytest.mark.parametrize("backend", BACKENDS)
 @pytest.mark.parametrize("semantics", list(Semantics), ids=lambda s: s.value)
-@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=600, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(data=st.data())
 def test_solvers_agree(data: st.DataObject, semantics: Semantics, backend: str) -> None:
     spec = data.draw(gr1_specs(moore=semantics is Semantics.MOORE), label="spec")
