@@ -3,9 +3,7 @@
 from __future__ import annotations
 
 import argparse
-import os
 import sys
-import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -13,6 +11,7 @@ from mtdra.errors import InputError
 from mtdra.scenario.generate import generate_int
 from mtdra.scenario.model import load_scenario
 from mtdra.spec import check_text
+from mtdra.strategy import write_text_atomic
 
 
 def register(subparsers: Any) -> None:
@@ -29,13 +28,9 @@ def register(subparsers: Any) -> None:
 
 
 def write_atomic(path: str | Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file, so no half-written file is left."""
-    target = Path(path)
+    """Write ``text`` to ``path`` with no half-written file left; an ``InputError`` if not."""
     try:
-        fd, tmp = tempfile.mkstemp(dir=target.parent or Path("."), prefix=f".{target.name}.")
-        with os.fdopen(fd, "w", encoding="utf-8") as handle:
-            handle.write(text)
-        os.replace(tmp, target)
+        write_text_atomic(Path(path), text)
     except OSError as error:
         raise InputError(f"cannot write {path}: {error}") from None
 
