@@ -32,7 +32,8 @@ def write_atomic(path: str | Path, text: str) -> None:
     try:
         write_text_atomic(Path(path), text)
     except OSError as error:
-        raise InputError(f"cannot write {path}: {error}") from None
+        raise InputError(f"cannot write the file: {error.strerror}",
+                         filename=str(path)) from None
 
 
 def run(args: argparse.Namespace) -> int:
