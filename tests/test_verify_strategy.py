@@ -12,6 +12,7 @@ from typing import Any
 
 import networkx as nx
 import pytest
+from gen import gr1_specs
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -19,9 +20,11 @@ from mtdra.errors import InputError
 from mtdra.spec import parse_spec
 from mtdra.spec.gr1spec import GR1Spec
 from verify.cli import main
+from verify.evaluate import holds
 from verify.graph import shortest_path, strongly_connected_components
 from verify.report import ViolationKind
 from verify.strategy_check import check_strategy
+from verify.valuations import all_valuations, satisfying_moves
 
 Values = dict[str, Any]
 
@@ -501,3 +504,38 @@ def test_strongly_connected_components_match_networkx(graph: tuple[int, list[Any
             assert all(b in successors.get(a, []) for a, b in itertools.pairwise(path))
         else:
             assert path is None
+
+
+# --- the search for legal moves ---------------------------------------------------------
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.data())
+def test_the_move_search_equals_filtering_every_valuation(data: st.DataObject) -> None:
+    spec = data.draw(gr1_specs(), label="spec")
+    everything = all_valuations(spec.variables)
+    current = data.draw(st.sampled_from(everything), label="current")
+    env_next = {v.name: current[v.name] for v in spec.env_vars}
+    for variables, formulas, fixed in (
+        (spec.env_vars, spec.env_safety, {}),
+        (spec.sys_vars, spec.sys_safety + spec.sys_liveness, env_next),
+    ):
+        expected = [
+            {**fixed, **m} for m in all_valuations(variables)
+            if all(holds(f, current, {**fixed, **m}) for f in formulas)
+        ]
+        assert satisfying_moves(variables, formulas, current, fixed) == expected
+
+
+def test_the_move_search_handles_one_hot_constraints_over_many_variables() -> None:
+    names = [f"d{k}" for k in range(40)]
+    text = (f"spec hot\nenv {', '.join(names)} : bool\n"
+            f"assume G ({' | '.join(f'{n}_only' for n in names)})\n")
+    defines = "".join(
+        f"define {n}_only := {n}' & " + " & ".join(f"!{m}'" for m in names if m != n) + "\n"
+        for n in names
+    )
+    spec = parse_spec(text.replace("assume", defines + "assume"))
+    moves = satisfying_moves(spec.env_vars, spec.env_safety, dict.fromkeys(names, False))
+    assert len(moves) == 40
+    assert all(sum(m.values()) == 1 for m in moves)

@@ -297,3 +297,104 @@ def _collect(expr: Expr, primed: bool, current: set[str], following: set[str]) -
             raise EvaluationError(f"not a core formula: {type(expr).__name__} node")
         case _:
             assert_never(expr)
+
+
+Partial = Callable[[Valuation, Valuation], Value | None]
+"""A formula compiled for partial next valuations: None where the value is not determined."""
+
+
+@lru_cache(maxsize=4096)
+def compile_partial(expr: Expr) -> Partial:
+    """Like ``compile_formula``, but next values missing from ``following`` are *unknown*, and
+    the result is None unless the known values determine it (Kleene's three-valued logic:
+    ``false & unknown`` is false, ``true | unknown`` is true). Once determined, a result stays
+    the same however the unknown values are filled in, which is what makes it safe for pruning
+    a search. Missing current values still raise EvaluationError."""
+    return _partial(expr, primed=False)
+
+
+def _partial(expr: Expr, primed: bool) -> Partial:
+    match expr:
+        case BoolConst() | IntConst():
+            exact = _compile(expr, primed)
+            return lambda current, following: exact(current, following)
+        case Name(name=name):
+            if primed:
+                return lambda current, following: following.get(name)
+            exact = _compile_name(name, primed)
+            return exact
+        case Next(arg=arg):
+            if primed:
+                raise EvaluationError(f"nested next-step operator in {show(expr)}")
+            return _partial(arg, primed=True)
+        case Not(arg=arg):
+            inner = _partial(arg, primed)
+
+            def negate(current: Valuation, following: Valuation) -> Value | None:
+                value = inner(current, following)
+                return None if value is None else not _truth(value, arg)
+
+            return negate
+        case Binary(op=op, left=left, right=right):
+            return _partial_binary(op, left, right, primed)
+        case Compare() | Arith():
+            # Exact once every operand is known; any unknown makes the result unknown.
+            exact = _compile(expr, primed)
+            next_names = names_read(Next(expr) if primed else expr)[1]
+
+            def known(current: Valuation, following: Valuation) -> Value | None:
+                if all(n in following for n in next_names):
+                    return exact(current, following)
+                return None
+
+            return known
+        case Index() | Temporal() | Until() | Tuple() | Quantifier():
+            raise EvaluationError(f"not a core formula: {type(expr).__name__} node")
+        case _:
+            assert_never(expr)
+
+
+def _partial_binary(op: BinOp, left: Expr, right: Expr, primed: bool) -> Partial:
+    first = _partial(left, primed)
+    second = _partial(right, primed)
+
+    def value(part: Partial, expr: Expr, current: Valuation, following: Valuation) -> bool | None:
+        result = part(current, following)
+        return None if result is None else _truth(result, expr)
+
+    # Short-circuits where Kleene logic allows: a false conjunct, a true disjunct or a false
+    # premise decides the result whatever the other side is. (Type errors in the skipped side
+    # are still caught by the exact evaluator, which always runs on complete valuations.)
+    def combine(current: Valuation, following: Valuation) -> Value | None:
+        a = value(first, left, current, following)
+        match op:
+            case BinOp.AND:
+                if a is False:
+                    return False
+                b = value(second, right, current, following)
+                if b is False:
+                    return False
+                return None if a is None or b is None else True
+            case BinOp.OR:
+                if a is True:
+                    return True
+                b = value(second, right, current, following)
+                if b is True:
+                    return True
+                return None if a is None or b is None else False
+            case BinOp.IMPLIES:
+                if a is False:
+                    return True
+                b = value(second, right, current, following)
+                if b is True:
+                    return True
+                return None if a is None or b is None else False
+            case BinOp.IFF:
+                if a is None:
+                    return None
+                b = value(second, right, current, following)
+                return None if b is None else a == b
+            case _:
+                assert_never(op)
+
+    return combine

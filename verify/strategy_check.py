@@ -28,13 +28,26 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
-from mtdra.spec.ast import BoolConst, Side
+from mtdra.spec.ast import BoolConst, Next, Side
 from mtdra.spec.gr1spec import GR1Part, GR1Spec, InitMode, Kind, Semantics
-from verify.evaluate import Valuation, Value, holds
+from verify.evaluate import (
+    EvaluationError,
+    Evaluator,
+    Valuation,
+    Value,
+    compile_formula,
+    compile_partial,
+    holds,
+)
 from verify.graph import shortest_path, strongly_connected_components
 from verify.report import CheckResult, Counterexample, Pairs, TraceStep, ViolationKind
 from verify.strategy_file import StrategyFile, StrategyState, read_strategy
-from verify.valuations import all_valuations, format_valuation, part_label
+from verify.valuations import (
+    format_valuation,
+    part_label,
+    satisfying_moves,
+    search_valuations,
+)
 
 
 def check_strategy(data: object, spec: GR1Spec) -> CheckResult:
@@ -91,7 +104,6 @@ class _Product:
         self.strategy = strategy
         self.env_names = [v.name for v in spec.env_vars]
         self.names = [v.name for v in spec.variables]
-        self.env_valuations = all_valuations(spec.env_vars)
         self.env_init = spec.parts_of(Side.ASSUME, Kind.INIT)
         self.sys_init = spec.parts_of(Side.GUARANTEE, Kind.INIT)
         self.env_safety = spec.parts_of(Side.ASSUME, Kind.SAFETY)
@@ -99,6 +111,11 @@ class _Product:
         true = GR1Part(Side.ASSUME, Kind.LIVENESS, "true", BoolConst(True))
         self.env_live = spec.parts_of(Side.ASSUME, Kind.LIVENESS) or (true,)
         self.sys_live = spec.parts_of(Side.GUARANTEE, Kind.LIVENESS)
+        # Compiled once: formulas can be large, and hashing one for a cache costs its size.
+        self.env_rule = [compile_partial(p.formula) for p in self.env_safety]
+        self.sys_rule = [compile_formula(p.formula) for p in self.sys_safety]
+        self.env_goals = [compile_formula(p.formula) for p in self.env_live]
+        self.sys_goals = [compile_formula(p.formula) for p in self.sys_live]
 
     def label(self, part: GR1Part) -> str:
         return part_label(self.spec, part)
@@ -129,10 +146,15 @@ class _Product:
         return next((p for p in self.sys_init if not holds(p.formula, values)), None)
 
     def legal_moves(self, values: Valuation) -> list[dict[str, Value]]:
-        return [
-            x for x in self.env_valuations
-            if all(holds(p.formula, values, x) for p in self.env_safety)
-        ]
+        """Every env next valuation allowed by the env safety parts from ``values``."""
+        return search_valuations(self.spec.env_vars, self.env_rule, values)
+
+    def violated_safety(self, now: Valuation, then: Valuation) -> GR1Part | None:
+        """The first system safety part the transition (now, then) breaks, None if none."""
+        for part, check in zip(self.sys_safety, self.sys_rule, strict=True):
+            if not _truth(check(now, then)):
+                return part
+        return None
 
 
 def _pairs(valuation: Valuation, names: Sequence[str]) -> Pairs:
@@ -154,7 +176,10 @@ def _check_initial(product: _Product) -> Counterexample | None:
                     f"initial state {state.id} violates {label} ({what} init)",
                     (product.step(state),),
                 )
-    env_allowed = [x for x in product.env_valuations if product.env_init_holds(x) is None]
+    # Init parts read current values; as Next(...) they can be searched like next values.
+    env_allowed = satisfying_moves(
+        product.spec.env_vars, [Next(p.formula) for p in product.env_init], {}
+    )
     mode = strategy.init
 
     def uncovered(message: str, env: Valuation | None) -> Counterexample:
@@ -191,11 +216,9 @@ def _check_initial(product: _Product) -> Counterexample | None:
             )
     if mode is InitMode.FORALL_FORALL:
         present = {tuple(s.values[n] for n in product.names) for s in initial}
+        sys_init = [Next(p.formula) for p in product.sys_init]
         for env in env_allowed:
-            for sys_values in all_valuations(product.spec.sys_vars):
-                joint = {**env, **sys_values}
-                if product.sys_init_holds(joint) is not None:
-                    continue
+            for joint in satisfying_moves(product.spec.sys_vars, sys_init, {}, fixed=env):
                 if tuple(joint[n] for n in product.names) not in present:
                     return uncovered(
                         f"the joint initial valuation {format_valuation(joint, product.names)} "
@@ -232,20 +255,20 @@ def _explore(product: _Product) -> tuple[_Exploration, Counterexample | None]:
                     inputs=_pairs(env, product.env_names),
                 )
             target = strategy.states[transition.target]
-            for part in product.sys_safety:
-                if not holds(part.formula, source.values, target.values):
-                    label = product.label(part)
-                    return exploration, Counterexample(
-                        ViolationKind.SAFETY, label, depth + 1,
-                        f"{label} violated at step {depth + 1} "
-                        f"(transitions[{transition.index}], state {source.id} -> {target.id})",
-                        (*product.trace(exploration, source.id), product.step(target)),
-                    )
+            part = product.violated_safety(source.values, target.values)
+            if part is not None:
+                label = product.label(part)
+                return exploration, Counterexample(
+                    ViolationKind.SAFETY, label, depth + 1,
+                    f"{label} violated at step {depth + 1} "
+                    f"(transitions[{transition.index}], state {source.id} -> {target.id})",
+                    (*product.trace(exploration, source.id), product.step(target)),
+                )
             answers.setdefault(product.sys_part(target.values), env)
             exploration.edges.append(_Edge(
                 source.id, target.id,
-                _mask(product.env_live, source.values, target.values),
-                _mask(product.sys_live, source.values, target.values),
+                _mask(product.env_goals, source.values, target.values),
+                _mask(product.sys_goals, source.values, target.values),
             ))
             if target.id not in exploration.depth:
                 exploration.depth[target.id] = depth + 1
@@ -263,8 +286,14 @@ def _explore(product: _Product) -> tuple[_Exploration, Counterexample | None]:
     return exploration, None
 
 
-def _mask(parts: Sequence[GR1Part], now: Valuation, then: Valuation) -> int:
-    return sum(1 << k for k, part in enumerate(parts) if holds(part.formula, now, then))
+def _mask(parts: Sequence[Evaluator], now: Valuation, then: Valuation) -> int:
+    return sum(1 << k for k, part in enumerate(parts) if _truth(part(now, then)))
+
+
+def _truth(value: Value) -> bool:
+    if type(value) is not bool:
+        raise EvaluationError(f"a formula evaluated to the integer {value}")
+    return value
 
 
 def _check_liveness(product: _Product, exploration: _Exploration) -> Counterexample | None:

@@ -10,9 +10,9 @@ from __future__ import annotations
 import itertools
 from collections.abc import Iterable, Sequence
 
-from mtdra.spec.ast import Side
+from mtdra.spec.ast import Expr, Side
 from mtdra.spec.gr1spec import GR1Part, GR1Spec, Variable
-from verify.evaluate import Valuation, Value
+from verify.evaluate import EvaluationError, Partial, Valuation, Value, compile_partial
 
 
 def domain(variable: Variable) -> tuple[Value, ...]:
@@ -36,6 +36,58 @@ def all_valuations(variables: Sequence[Variable]) -> tuple[dict[str, Value], ...
         dict(zip(names, values, strict=True))
         for values in itertools.product(*(domain(v) for v in variables))
     )
+
+
+def satisfying_moves(
+    variables: Sequence[Variable],
+    formulas: Sequence[Expr],
+    current: Valuation,
+    fixed: Valuation | None = None,
+) -> list[dict[str, Value]]:
+    """Every valuation ``m`` of ``variables`` (within their domains) such that each formula
+    holds on (current, fixed ∪ m), in the order of ``all_valuations``; each result includes
+    ``fixed``. (For formulas over current values, wrap them in ``Next`` and pass them here.)
+
+    Equal to filtering ``all_valuations(variables)``, but found by a depth-first search that
+    assigns one variable at a time and drops a branch as soon as the values assigned so far make
+    some formula false (three-valued evaluation, ``compile_partial``). So a one-hot constraint
+    over 48 booleans costs thousands of steps, not 2**48.
+    """
+    return search_valuations(variables, [compile_partial(f) for f in formulas], current, fixed)
+
+
+def search_valuations(
+    variables: Sequence[Variable],
+    parts: Sequence[Partial],
+    current: Valuation,
+    fixed: Valuation | None = None,
+) -> list[dict[str, Value]]:
+    """``satisfying_moves`` for formulas already compiled with ``compile_partial``."""
+    found: list[dict[str, Value]] = []
+    assigned: dict[str, Value] = dict(fixed or {})
+
+    def search(k: int, open_parts: list[int]) -> None:
+        still_open: list[int] = []
+        for index in open_parts:
+            verdict = parts[index](current, assigned)
+            if verdict is False:
+                return
+            if verdict is None:
+                still_open.append(index)
+            elif verdict is not True:
+                raise EvaluationError(f"a formula evaluated to the integer {verdict}")
+        if k == len(variables):
+            assert not still_open, "all next values are known, so every verdict is"
+            found.append(dict(assigned))
+            return
+        variable = variables[k]
+        for value in domain(variable):
+            assigned[variable.name] = value
+            search(k + 1, still_open)
+        del assigned[variable.name]
+
+    search(0, list(range(len(parts))))
+    return found
 
 
 def format_value(value: Value) -> str:
