@@ -1,5 +1,5 @@
-# The paper's Example 1, except that the defender may stay where it is. It reaches the last
-# target P57 (7 moves) before the attacker can visit all three (10 moves) and waits there.
+# The paper's Example 1, except that the defender may stay where it is. It reaches the second
+# target P35 in 5 moves, before the attacker can stand there (3 + 3 = 6 moves), and waits on it.
 name: paper_example1_defender_stays
 grid: {rows: 6, cols: 8, cell_width: 1.0, cell_height: 1.0}
 targets: [P23, P35, P57]

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from mtdra.spec import GR1Spec, parse_spec, read_source
+from mtdra.spec import GR1Spec, Semantics, parse_spec, read_source
 
 SCENARIO_SUFFIXES = (".yaml", ".yml")
 
@@ -28,3 +28,12 @@ def load_spec_or_scenario(path: str | Path) -> GR1Spec:
     name = str(path)
     label = f"<generated from {name}>" if is_scenario(path) else name
     return parse_spec(spec_text(path), label)
+
+
+def default_semantics(path: str | Path) -> Semantics:
+    """The semantics a scenario asks for; Mealy (the standard) for a spec file."""
+    if is_scenario(path):
+        from mtdra.scenario.model import load_scenario
+
+        return load_scenario(path).semantics
+    return Semantics.MEALY

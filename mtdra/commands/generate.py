@@ -8,7 +8,8 @@ from pathlib import Path
 from typing import Any
 
 from mtdra.errors import InputError
-from mtdra.scenario.generate import generate_int
+from mtdra.scenario.generate import generate, generate_literal
+from mtdra.scenario.insights import explain
 from mtdra.scenario.model import load_scenario
 from mtdra.spec import check_text
 from mtdra.strategy import write_text_atomic
@@ -24,6 +25,12 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--encoding", choices=["int", "onehot"], default="int",
                         help="integer positions and phase (default), or the paper's one-hot "
                              "propositions")
+    parser.add_argument("--literal", action="store_true",
+                        help="the formulas exactly as printed in the paper, defects included "
+                             "(one-hot; for study only)")
+    parser.add_argument("--explain", action="store_true",
+                        help="also print what can be said of the game before solving it "
+                             "(parity, a defender camping on a target, reachable positions)")
     parser.set_defaults(func=run)
 
 
@@ -38,14 +45,15 @@ def write_atomic(path: str | Path, text: str) -> None:
 
 def run(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario)
-    if args.encoding == "onehot":
-        raise InputError("--encoding onehot is not generated yet; examples/paper_example1.gr1 "
-                         "holds the paper's Example 1 in one-hot form, written by hand")
-    text = generate_int(scenario)
+    text = generate_literal(scenario) if args.literal else generate(scenario, args.encoding)
     # The generated text must pass our own checker; a failure here is a bug, not user error.
     check_text(text, f"<generated from {args.scenario}>")
     if args.output:
         write_atomic(args.output, text)
     else:
         sys.stdout.write(text)
+    if args.explain:
+        report = sys.stderr if not args.output else sys.stdout
+        for fact in explain(scenario):
+            report.write(f"explain: {fact}\n")
     return 0

@@ -42,8 +42,9 @@ def register(subparsers: Any) -> None:
     parser.add_argument("spec", help="specification file (.gr1)")
     parser.add_argument("-o", "--output", metavar="FILE",
                         help="write the explicit strategy (strategy.json) when realizable")
-    parser.add_argument("--semantics", choices=[s.value for s in Semantics], default="mealy",
-                        help="who sees whom within a step (default: mealy, as Slugs)")
+    parser.add_argument("--semantics", choices=[s.value for s in Semantics], default=None,
+                        help="who sees whom within a step (default: the scenario's semantics; "
+                             "for a spec file mealy, as Slugs)")
     parser.add_argument("--init", choices=[m.value for m in InitMode], default="forall-exists",
                         help="quantification of the initial states (default: forall-exists)")
     parser.add_argument("--counterstrategy", metavar="FILE",
@@ -65,11 +66,12 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from mtdra.inputs import load_spec_or_scenario
+    from mtdra.inputs import default_semantics, load_spec_or_scenario
 
     spec = load_spec_or_scenario(args.spec)
     options = SynthOptions(
-        semantics=Semantics(args.semantics),
+        semantics=(Semantics(args.semantics) if args.semantics is not None
+                   else default_semantics(args.spec)),
         init=InitMode(args.init),
         backend=args.backend,
         reorder=args.reorder,

@@ -1,29 +1,34 @@
 """Scenario → GR(1) specification text (the paper's Eqs. 9–17, with its defects fixed).
 
-The integer encoding (``encoding="int"``) gives each vehicle a row and a column variable and the
-attacker a phase counter ``phase : 0..N`` (the number of targets visited, in order). It is the
-same game as the paper's one-hot propositions, with far smaller BDDs. The defects of the printed
-formulas (shared paper-notes) are handled as follows:
+The game is described in ``docs/scenarios.md``. Two encodings write the same game:
 
-1. frame conditions: ``phase`` changes only when the attacker stands, uncaught, on the current
-   target;
+* ``int``: each vehicle has a row and a column variable, the attacker a phase counter
+  ``phase : 0..N`` (targets visited so far, in order): far smaller BDDs;
+* ``onehot``: the paper's propositions ``a[i][j]``, ``d[i][j]``, cumulative target flags ``t[s]``
+  (target s is the current one or an earlier one) and ``Accomplished``.
+
+The defects of the printed formulas (shared paper-notes) are handled in both:
+
+1. frame conditions: the phase (the flags) changes only when the attacker stands, uncaught, on
+   the current target;
 2. movement is guarded by "game not over", so it does not contradict termination;
-3. the current target is ``T_{phase+1}``, named exactly by the counter;
-4. one-step delay: intermediate targets advance the phase on the next step (as the printed
-   flags do); the last target ends the game at once (``arrived``), so an attacker that reaches it
+3. the current target is named exactly (``phase = s``, or ``t[s] & !t[s+1]``);
+4. one-step delay: intermediate targets advance the phase on the next step, as the printed
+   flags do; the last target ends the game at once (``arrived``), so an attacker that reaches it
    uncaught cannot be caught a step later;
 5. capture beats progress: on a captured state the phase does not advance and the game is over;
-   the objective ``G F phase = N`` is then lost.
+   the objective (``G F phase = N``, ``G F Accomplished``) is then lost.
+
+With ``capture: swap`` the environment keeps the previous cells of both vehicles (``pa``,
+``pd``: a copy made each step from current values, so it is valid under Moore semantics too);
+crossing one edge in opposite directions is then a capture on the state it leads to.
+``generate_literal`` writes the formulas as printed, defects included, for study.
 """
 
 from __future__ import annotations
 
 from mtdra.errors import InputError
 from mtdra.scenario.model import Capture, Cell, Scenario, cell_label
-
-
-def _at(r: str, c: str, cell: Cell, prime: str = "") -> str:
-    return f"{r}{prime} = {cell[0]} & {c}{prime} = {cell[1]}"
 
 
 def _steps(scenario: Scenario, stay: bool) -> list[tuple[int, int]]:
@@ -40,83 +45,335 @@ def _offset(var: str, delta: int) -> str:
     return f"{var} + {delta}" if delta > 0 else f"{var} - {-delta}"
 
 
-def _move_rule(scenario: Scenario, r: str, c: str, stay: bool) -> str:
-    moves = [f"({r}' = {_offset(r, di)} & {c}' = {_offset(c, dj)})"
-             for di, dj in _steps(scenario, stay)]
-    text = " | ".join(moves)
-    blocked = [f"!({_at(r, c, cell, chr(39))})" for cell in sorted(scenario.obstacles)]
-    if blocked:
-        text = f"({text}) & " + " & ".join(blocked)
-    return text
+class _Int:
+    """Integer positions: vehicle v has ``{v}r`` and ``{v}c``."""
+
+    def __init__(self, scenario: Scenario) -> None:
+        self.s = scenario
+        k = len(scenario.defenders)
+        self.defenders = [f"d{n + 1}" for n in range(k)]
+        self.prev_defenders = [f"pd{n + 1}" for n in range(k)]
+
+    def declare(self, owner: str, vehicle: str) -> list[str]:
+        return [f"{owner} {vehicle}r : 1..{self.s.rows}", f"{owner} {vehicle}c : 1..{self.s.cols}"]
+
+    def at(self, vehicle: str, cell: Cell, prime: str = "") -> str:
+        return f"{vehicle}r{prime} = {cell[0]} & {vehicle}c{prime} = {cell[1]}"
+
+    def same(self, v: str, w: str) -> str:
+        return f"({v}r = {w}r & {v}c = {w}c)"
+
+    def copy(self, target: str, source: str) -> str:
+        """``target`` takes the current cell of ``source`` in the next step."""
+        return f"{target}r' = {source}r & {target}c' = {source}c"
+
+    def stay(self, vehicle: str) -> str:
+        return self.copy(vehicle, vehicle)
+
+    def near(self, v: str, w: str) -> str:
+        terms = [f"({v}r = {_offset(w + 'r', di)} & {v}c = {_offset(w + 'c', dj)})"
+                 for di, dj in _steps(self.s, stay=True)]
+        return "(" + " | ".join(terms) + ")"
+
+    def swapped(self, v: str, w: str, pv: str, pw: str) -> str:
+        return (f"({v}r = {pw}r & {v}c = {pw}c & {w}r = {pv}r & {w}c = {pv}c"
+                f" & !({v}r = {pv}r & {v}c = {pv}c))")
+
+    def move(self, vehicle: str, stay: bool) -> str:
+        r, c = vehicle + "r", vehicle + "c"
+        moves = [f"({r}' = {_offset(r, di)} & {c}' = {_offset(c, dj)})"
+                 for di, dj in _steps(self.s, stay)]
+        text = " | ".join(moves)
+        blocked = [f"!({self.at(vehicle, cell, chr(39))})" for cell in sorted(self.s.obstacles)]
+        if blocked:
+            text = f"({text}) & " + " & ".join(blocked)
+        return text
 
 
-def _caught(scenario: Scenario, defenders: list[tuple[str, str]]) -> str:
+class _OneHot:
+    """The paper's propositions: vehicle v is at (i, j) iff ``v[i][j]``."""
+
+    def __init__(self, scenario: Scenario) -> None:
+        self.s = scenario
+        k = len(scenario.defenders)
+        self.defenders = ["d"] if k == 1 else [f"d{n + 1}" for n in range(k)]
+        self.prev_defenders = ["pd"] if k == 1 else [f"pd{n + 1}" for n in range(k)]
+        self.grid = f"i in 1..{scenario.rows}, j in 1..{scenario.cols}"
+        self.other = f"k in 1..{scenario.rows}, l in 1..{scenario.cols}"
+
+    def declare(self, owner: str, vehicle: str) -> list[str]:
+        return [f"{owner} {vehicle}[1..{self.s.rows}][1..{self.s.cols}]"]
+
+    def at(self, vehicle: str, cell: Cell, prime: str = "") -> str:
+        return f"{vehicle}[{cell[0]}][{cell[1]}]{prime}"
+
+    def one(self, vehicle: str, prime: str) -> str:
+        """Exactly one cell of ``vehicle`` (Eqs. 11, 12), obstacles never."""
+        free = self._free_guard("i", "j")
+        body = (f"exists {self.grid}{free}: {vehicle}[i][j]{prime} & "
+                f"(forall {self.other} if (k, l) != (i, j): !{vehicle}[k][l]{prime})")
+        return body
+
+    def _free_guard(self, i: str, j: str, extra: str = "") -> str:
+        conds = [f"({i}, {j}) != ({o[0]}, {o[1]})" for o in sorted(self.s.obstacles)]
+        if extra:
+            conds.insert(0, extra)
+        return (" if " + " & ".join(conds)) if conds else ""
+
+    def same(self, v: str, w: str) -> str:
+        return f"(exists {self.grid}: {v}[i][j] & {w}[i][j])"
+
+    def copy(self, target: str, source: str) -> str:
+        return f"(forall {self.grid}: {target}[i][j]' <-> {source}[i][j])"
+
+    def stay(self, vehicle: str) -> str:
+        return self.copy(vehicle, vehicle)
+
+    def _neighbour_guard(self, stay: bool) -> str:
+        if self.s.rules.neighbourhood == 4:
+            options = ["(k, l) = (i - 1, j)", "(k, l) = (i + 1, j)", "(k, l) = (i, j - 1)",
+                       "(k, l) = (i, j + 1)"]
+            if stay:
+                options.insert(0, "(k, l) = (i, j)")
+            text = "(" + " | ".join(options) + ")"
+        else:
+            text = "(k >= i - 1 & k <= i + 1 & l >= j - 1 & l <= j + 1"
+            text += ")" if stay else " & (k, l) != (i, j))"
+        return text
+
+    def near(self, v: str, w: str) -> str:
+        guard = self._neighbour_guard(stay=True)
+        return f"(exists {self.grid}: {v}[i][j] & (exists {self.other} if {guard}: {w}[k][l]))"
+
+    def swapped(self, v: str, w: str, pv: str, pw: str) -> str:
+        guard = self._neighbour_guard(stay=False)
+        return (f"(exists {self.grid}: {v}[i][j] & {pw}[i][j] & "
+                f"(exists {self.other} if {guard}: {w}[k][l] & {pv}[k][l]))")
+
+    def move(self, vehicle: str, stay: bool) -> str:
+        guard = self._neighbour_guard(stay)
+        targets = self._free_guard("k", "l", guard)
+        return (f"forall {self.grid}: {vehicle}[i][j] -> "
+                f"(exists {self.other}{targets}: {vehicle}[k][l]')")
+
+
+def _header(scenario: Scenario, encoding: str) -> list[str]:
+    rules = scenario.rules
+    plural = "s" if len(scenario.defenders) > 1 else ""
+    lines = [
+        f"# Generated by mtdra from scenario '{scenario.name}' ({encoding} encoding).",
+        f"# Grid {scenario.rows} x {scenario.cols}, targets "
+        + ", ".join(cell_label(t) for t in scenario.targets)
+        + f"; attacker starts in {cell_label(scenario.attacker)}, defender{plural} in "
+        + ", ".join(cell_label(d) for d in scenario.defenders) + ".",
+        f"# Rules: defender_may_stay={str(rules.defender_may_stay).lower()}, "
+        f"attacker_may_stay={str(rules.attacker_may_stay).lower()}, "
+        f"capture={rules.capture.value}, neighbourhood={rules.neighbourhood}; "
+        f"semantics {scenario.semantics.value}.",
+    ]
+    if scenario.obstacles:
+        lines.append("# Obstacles: " + ", ".join(cell_label(c) for c in sorted(scenario.obstacles))
+                     + ".")
+    return lines
+
+
+def _check_supported(scenario: Scenario) -> None:
+    if scenario.optimal.enabled:
+        raise InputError("optimal_rules: phi_a_opt (Eq. 20) is not generated yet")
+
+
+def generate(scenario: Scenario, encoding: str = "int") -> str:
+    """The specification of ``scenario`` as DSL text, in the ``int`` or ``onehot`` encoding."""
+    if encoding == "int":
+        return generate_int(scenario)
+    if encoding == "onehot":
+        return generate_onehot(scenario)
+    raise InputError(f"unknown encoding {encoding!r}", hint="choose int or onehot")
+
+
+def _caught(enc: _Int | _OneHot, scenario: Scenario) -> str:
     terms: list[str] = []
-    for dr, dc in defenders:
+    for d, pd in zip(enc.defenders, enc.prev_defenders, strict=True):
         match scenario.rules.capture:
             case Capture.SAME_CELL:
-                terms.append(f"(ar = {dr} & ac = {dc})")
+                terms.append(enc.same("a", d))
             case Capture.ADJACENT:
-                near = [f"(ar = {_offset(dr, di)} & ac = {_offset(dc, dj)})"
-                        for di, dj in _steps(scenario, stay=True)]
-                terms.append("(" + " | ".join(near) + ")")
+                terms.append(enc.near("a", d))
             case Capture.SWAP:
-                raise InputError("rules.capture: swap is not supported by the generator yet "
-                                 "(it needs memory of the previous positions)")
+                terms.append(enc.same("a", d))
+                terms.append(enc.swapped("a", d, "pa", pd))
     return " | ".join(terms)
 
 
 def generate_int(scenario: Scenario) -> str:
-    """The specification of ``scenario`` in the integer encoding, as DSL text."""
-    if scenario.optimal.enabled:
-        raise InputError("optimal_rules: phi_a_opt (Eq. 20) is not generated yet")
+    """The specification of ``scenario`` in the integer encoding."""
+    _check_supported(scenario)
+    enc = _Int(scenario)
     n = len(scenario.targets)
-    defenders = [(f"d{k + 1}r", f"d{k + 1}c") for k in range(len(scenario.defenders))]
-    rules = scenario.rules
-    out: list[str] = []
+    swap = scenario.rules.capture is Capture.SWAP
+    out = _header(scenario, "integer")
     w = out.append
-    w(f"# Generated by mtdra from scenario '{scenario.name}' (integer encoding).")
-    w(f"# Grid {scenario.rows} x {scenario.cols}, targets "
-      + ", ".join(cell_label(t) for t in scenario.targets)
-      + f"; attacker starts in {cell_label(scenario.attacker)}, defender"
-      + ("s" if len(defenders) > 1 else "") + " in "
-      + ", ".join(cell_label(d) for d in scenario.defenders) + ".")
-    w(f"# Rules: defender_may_stay={str(rules.defender_may_stay).lower()}, "
-      f"attacker_may_stay={str(rules.attacker_may_stay).lower()}, capture={rules.capture.value}, "
-      f"neighbourhood={rules.neighbourhood}; semantics {scenario.semantics.value}.")
-    if scenario.obstacles:
-        w("# Obstacles: " + ", ".join(cell_label(c) for c in sorted(scenario.obstacles)) + ".")
     w(f"spec {scenario.name}")
     w("")
-    for dr, dc in defenders:
-        w(f"env {dr} : 1..{scenario.rows}")
-        w(f"env {dc} : 1..{scenario.cols}")
-    w(f"sys ar : 1..{scenario.rows}")
-    w(f"sys ac : 1..{scenario.cols}")
+    for d in enc.defenders:
+        out.extend(enc.declare("env", d))
+    if swap:
+        out.extend(enc.declare("env", "pa") + [x for pd in enc.prev_defenders
+                                                for x in enc.declare("env", pd)])
+    out.extend(enc.declare("sys", "a"))
     w(f"sys phase : 0..{n}               # targets visited so far, in order")
     w("")
-    w(f"define caught := {_caught(scenario, defenders)}")
-    w(f"define arrived := phase = {n - 1} & {_at('ar', 'ac', scenario.targets[-1])} & !caught")
+    w(f"define caught := {_caught(enc, scenario)}")
+    w(f"define arrived := phase = {n - 1} & {enc.at('a', scenario.targets[-1])} & !caught")
     w(f"define over := phase = {n} | arrived | caught")
     w("")
-    init = " & ".join(_at(dr, dc, start)
-                      for (dr, dc), start in zip(defenders, scenario.defenders, strict=True))
-    w(f"assume phi_d_init: {init}")
-    stay_d = " & ".join(f"{dr}' = {dr} & {dc}' = {dc}" for dr, dc in defenders)
-    w(f"assume phi_d_term: G (over -> {stay_d})")
-    for k, (dr, dc) in enumerate(defenders):
-        label = "phi_d_rul" if len(defenders) == 1 else f"phi_d_rul{k + 1}"
-        w(f"assume {label}: G (!over -> ({_move_rule(scenario, dr, dc, rules.defender_may_stay)}))")
+    _environment(out, enc, scenario)
+    w(f"guarantee phi_a_init: {enc.at('a', scenario.attacker)} & phase = 0")
+    w(f"guarantee phi_a_term: G (over -> {enc.stay('a')})")
+    w(f"guarantee phi_a_rul: G (!over -> ({enc.move('a', scenario.rules.attacker_may_stay)}))")
+    progress = " | ".join(f"(phase = {s} & {enc.at('a', target)} & !caught)"
+                          for s, target in enumerate(scenario.targets))
+    w(f"    & G (({progress}) -> phase' = phase + 1)")
+    w(f"    & G (!({progress}) -> phase' = phase)")
+    w(f"guarantee phi_a_obj: G F phase = {n}")
+    return "\n".join(out) + "\n"
+
+
+def _environment(out: list[str], enc: _Int | _OneHot, scenario: Scenario) -> None:
+    """The assumptions (Eqs. 9, 11, 13, 15 and φd_obj), shared by both encodings."""
+    w = out.append
+    swap = scenario.rules.capture is Capture.SWAP
+    init = [_init_cell(enc, d, start) for d, start in
+            zip(enc.defenders, scenario.defenders, strict=True)]
+    if swap:
+        init.append(_init_cell(enc, "pa", scenario.attacker))
+        init.extend(_init_cell(enc, pd, start) for pd, start in
+                    zip(enc.prev_defenders, scenario.defenders, strict=True))
+    w("assume phi_d_init: " + " & ".join(init))
+    if isinstance(enc, _OneHot):
+        w("assume phi_d_sing: G (" + ") & G (".join(enc.one(d, "'") for d in enc.defenders)
+          + ")")
+    w("assume phi_d_term: G (over -> " + " & ".join(enc.stay(d) for d in enc.defenders) + ")")
+    for k, d in enumerate(enc.defenders):
+        label = "phi_d_rul" if len(enc.defenders) == 1 else f"phi_d_rul{k + 1}"
+        w(f"assume {label}: G (!over -> ({enc.move(d, scenario.rules.defender_may_stay)}))")
+    if swap:
+        copies = [enc.copy("pa", "a")] + [enc.copy(pd, d) for pd, d in
+                                          zip(enc.prev_defenders, enc.defenders, strict=True)]
+        w("assume phi_d_mem: G (" + " & ".join(copies) + ")   # previous cells, for swap capture")
     w("assume phi_d_obj: G F true")
     w("")
-    w(f"guarantee phi_a_init: {_at('ar', 'ac', scenario.attacker)} & phase = 0")
-    w("guarantee phi_a_term: G (over -> ar' = ar & ac' = ac)")
-    attacker_moves = _move_rule(scenario, "ar", "ac", rules.attacker_may_stay)
-    w(f"guarantee phi_a_rul: G (!over -> ({attacker_moves}))")
-    progress = []
-    for s, target in enumerate(scenario.targets):
-        progress.append(f"(phase = {s} & {_at('ar', 'ac', target)} & !caught)")
-    w("    & G ((" + " | ".join(progress) + ") -> phase' = phase + 1)")
-    w("    & G (!(" + " | ".join(progress) + ") -> phase' = phase)")
-    w(f"guarantee phi_a_obj: G F phase = {n}")
+
+
+def _init_cell(enc: _Int | _OneHot, vehicle: str, cell: Cell) -> str:
+    if isinstance(enc, _Int):
+        return enc.at(vehicle, cell)
+    return (f"{enc.at(vehicle, cell)} & (forall {enc.grid} if (i, j) != ({cell[0]}, {cell[1]}): "
+            f"!{vehicle}[i][j])")
+
+
+def generate_onehot(scenario: Scenario) -> str:
+    """The specification of ``scenario`` with the paper's propositions."""
+    _check_supported(scenario)
+    enc = _OneHot(scenario)
+    n = len(scenario.targets)
+    targets = scenario.targets
+    out = _header(scenario, "one-hot")
+    w = out.append
+    w(f"spec {scenario.name}")
+    w("")
+    for d in enc.defenders:
+        out.extend(enc.declare("env", d))
+    if scenario.rules.capture is Capture.SWAP:
+        for v in ["pa", *enc.prev_defenders]:
+            out.extend(enc.declare("env", v))
+    out.extend(enc.declare("sys", "a"))
+    w(f"sys t[1..{n}]                      # t[s]: target s is the current one or an earlier one")
+    w("sys Accomplished")
+    w("")
+    w(f"define caught := {_caught(enc, scenario)}")
+    last = enc.at("a", targets[-1])
+    w(f"define arrived := t[{n}] & !Accomplished & {last} & !caught")
+    w("define over := Accomplished | arrived | caught")
+    w("")
+    _environment(out, enc, scenario)
+    flags = " & ".join(["t[1]"] + [f"!t[{s}]" for s in range(2, n + 1)])
+    w(f"guarantee phi_a_init: {_init_cell(enc, 'a', scenario.attacker)}")
+    w(f"    & {flags} & !Accomplished")
+    w(f"guarantee phi_a_sing: G ({enc.one('a', chr(39))})")
+    w(f"guarantee phi_a_term: G (over -> {enc.stay('a')})")
+    w(f"guarantee phi_a_rul: G (!over -> ({enc.move('a', scenario.rules.attacker_may_stay)}))")
+    w("    & G (t[1]' <-> t[1])")
+    for s in range(2, n + 1):
+        on_target = enc.at("a", targets[s - 2])
+        w(f"    & G (t[{s}]' <-> (t[{s}] | (t[{s - 1}] & {on_target} & !caught)))")
+    w(f"    & G (Accomplished' <-> (Accomplished | (t[{n}] & {last} & !caught)))")
+    w("guarantee phi_a_obj: G F Accomplished")
+    return "\n".join(out) + "\n"
+
+
+LITERAL_DEFECTS = (
+    "no frame conditions on t_s and Accomplished: the attacker may clear t1 at once, so the "
+    "target rules never apply, or raise Accomplished early",
+    "termination contradicts movement: once the game is over Eqs. 13/14 demand a stay and "
+    "Eqs. 15/16 a move; when the defender is on the attacker's cell it has no legal move, so "
+    "the assumptions fail and the attacker 'wins' by being caught",
+    "Eq. 14 as printed forces every a_ij once Accomplished holds, contradicting Eq. 12",
+    "the flags are cumulative, so t_s alone does not name the current target (Eq. 20)",
+    "phi_d_obj is printed as F true; it is written here as G F true, which means the same "
+    "(both are simply true)",
+)
+
+
+def generate_literal(scenario: Scenario) -> str:
+    """The formulas as the paper prints them (Eqs. 9–17), defects included, for study.
+
+    Only defined for the paper's own rules: one defender, both vehicles must move, same-cell
+    capture, 4-neighbourhood, no obstacles.
+    """
+    rules = scenario.rules
+    if (len(scenario.defenders) != 1 or rules.defender_may_stay or rules.attacker_may_stay
+            or rules.capture is not Capture.SAME_CELL or rules.neighbourhood != 4
+            or scenario.obstacles or scenario.optimal.enabled):
+        raise InputError("--literal writes the paper's printed formulas, which exist only for "
+                         "its rules: one defender, no staying, same-cell capture, "
+                         "4-neighbourhood, no obstacles, no optimal rules")
+    enc = _OneHot(scenario)
+    n = len(scenario.targets)
+    targets = scenario.targets
+    out = _header(scenario, "literal one-hot")
+    out.append("# LITERAL: the formulas exactly as printed in the paper. What is wrong with them:")
+    out.extend(f"#  - {defect}" for defect in LITERAL_DEFECTS)
+    out.append("# Do not use this spec to control a vehicle; `mtdra generate` writes the fixed "
+               "one.")
+    w = out.append
+    w(f"spec {scenario.name}_literal")
+    w("")
+    w(f"env d[1..{scenario.rows}][1..{scenario.cols}]")
+    w(f"sys a[1..{scenario.rows}][1..{scenario.cols}]")
+    w(f"sys t[1..{n}]")
+    w("sys Accomplished")
+    w("")
+    w(f"assume phi_d_init: {_init_cell(enc, 'd', scenario.defenders[0])}")
+    w(f"assume phi_d_sing: G ({enc.one('d', chr(39))})")
+    w(f"assume phi_d_term: G (forall {enc.grid}: ((Accomplished | a[i][j]) & d[i][j]) -> d[i][j]')")
+    w(f"assume phi_d_rul: G ({enc.move('d', stay=False)})")
+    w("assume phi_d_obj: G F true")
+    w("")
+    flags = " & ".join(["t[1]"] + [f"!t[{s}]" for s in range(2, n + 1)])
+    w(f"guarantee phi_a_init: {_init_cell(enc, 'a', scenario.attacker)}")
+    w(f"    & {flags} & !Accomplished")
+    w(f"guarantee phi_a_sing: G ({enc.one('a', chr(39))})")
+    w(f"guarantee phi_a_term: G (forall {enc.grid}: (Accomplished | (d[i][j] & a[i][j])) -> "
+      "a[i][j]')")
+    w(f"guarantee phi_a_rul: G ({enc.move('a', stay=False)})")
+    for s in range(1, n + 1):
+        now = " & ".join([f"t[{q}]" for q in range(1, s + 1)]
+                         + [f"!t[{q}]" for q in range(s + 1, n + 1)])
+        then = f"t[{s + 1}]'" if s < n else "Accomplished'"
+        w(f"    & G (({enc.at('a', targets[s - 1])} & {now}) -> {then})")
+    reach = enc.at("a", targets[-1])
+    for target in reversed(targets[:-1]):
+        reach = f"{enc.at('a', target)} & F ({reach})"
+    w(f"guarantee phi_a_obj: F ({reach})")
     return "\n".join(out) + "\n"
