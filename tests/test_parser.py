@@ -20,7 +20,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from spec_gen import KEYWORDS
 
-from mtdra.spec import Kind, SpecError, ast, check_text, parse_spec, parse_text
+from mtdra.spec import Kind, SpecError, ast, check_text, parse_spec, parse_text, print_expr
 
 EXAMPLE_TEXT = (Path(__file__).resolve().parent.parent / "examples" / "paper_example1.gr1"
                 ).read_text(encoding="utf-8")
@@ -185,11 +185,17 @@ def test_overlong_integer_literal_is_a_spec_error() -> None:
 @pytest.mark.parametrize("text", [
     "sys x\nguarantee " + "!" * 5000 + "x\n",
     "sys x\nguarantee " + " | ".join(["x"] * 3000) + "\n",
-    "sys x[1..5000]\nguarantee forall i in 1..5000: x[i]\n",
 ])
 def test_deep_nesting_is_a_spec_error(text: str) -> None:
     with pytest.raises(SpecError, match="nested too deeply"):
         parse_spec(text, "deep.gr1")
+
+
+def test_big_quantifiers_expand_to_shallow_formulas() -> None:
+    # forall over 5000 elements is joined as a balanced tree, not a chain 5000 deep
+    spec = parse_spec("sys x[1..5000]\nguarantee forall i in 1..5000: x[i]\n", "big.gr1")
+    assert len(spec.sys_init) == 1
+    assert print_expr(spec.sys_init[0]).count("x[") == 5000
 
 
 def test_moderately_long_chains_are_fine() -> None:

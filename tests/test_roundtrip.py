@@ -47,7 +47,7 @@ def test_paper_example_round_trip() -> None:
     text = print_spec(tree)
     assert parse_text(text) == tree
     assert text.startswith("spec paper_example1\n")
-    assert len(tree.statements) == 16  # 4 declarations, 2 defines, 10 parts
+    assert len(tree.statements) == 17  # 4 declarations, 3 defines, 10 parts
 
 
 def test_spec_name_is_printed_first_wherever_it_was() -> None:

@@ -177,9 +177,41 @@ def _header(scenario: Scenario, encoding: str) -> list[str]:
     return lines
 
 
-def _check_supported(scenario: Scenario) -> None:
-    if scenario.optimal.enabled:
-        raise InputError("optimal_rules: phi_a_opt (Eq. 20) is not generated yet")
+def _optimal_rules(enc: _Int | _OneHot, scenario: Scenario) -> list[str]:
+    """phi_a_opt (Eq. 20): in every state that needs a matrix game, the attacker's next cell is
+    one of the min-max moves of that game (``mtdra.scenario.matrix``). States that share the
+    target and the attacker's cell and have the same set of moves are written as one rule."""
+    if not scenario.optimal.enabled:
+        return []
+    from mtdra.scenario.matrix import optimal_moves
+
+    optimal = optimal_moves(scenario)
+    groups: dict[tuple[int, Cell, tuple[Cell, ...]], list[tuple[Cell, ...]]] = {}
+    for (a, ds, s), moves in optimal.moves.items():
+        groups.setdefault((s, a, moves), []).append(ds)
+    n = len(scenario.targets)
+    rules: list[str] = []
+    for (s, a, moves), positions in sorted(groups.items()):
+        if isinstance(enc, _Int):
+            current = f"phase = {s - 1}"
+        else:
+            current = f"t[{s}] & !t[{s + 1}]" if s < n else f"t[{n}] & !Accomplished"
+        where = " | ".join(
+            "(" + " & ".join(enc.at(d, cell) for d, cell in zip(enc.defenders, ds, strict=True))
+            + ")" for ds in sorted(positions))
+        then = " | ".join(f"({enc.at('a', m, chr(39))})" for m in moves)
+        rules.append(f"G (({current} & {enc.at('a', a)} & !caught & ({where})) -> ({then}))")
+    return rules
+
+
+def _write_optimal(out: list[str], enc: _Int | _OneHot, scenario: Scenario) -> None:
+    rules = _optimal_rules(enc, scenario)
+    if not rules:
+        return
+    opt = scenario.optimal
+    out.append(f"# phi_a_opt (Eq. 20): min-max moves of the matrix game of Eq. 18, alpha = "
+               f"{opt.alpha:g}, beta = {opt.beta:g}; {len(rules)} rules")
+    out.extend(f"guarantee phi_a_opt: {rule}" for rule in rules)
 
 
 def generate(scenario: Scenario, encoding: str = "int") -> str:
@@ -207,7 +239,6 @@ def _caught(enc: _Int | _OneHot, scenario: Scenario) -> str:
 
 def generate_int(scenario: Scenario) -> str:
     """The specification of ``scenario`` in the integer encoding."""
-    _check_supported(scenario)
     enc = _Int(scenario)
     n = len(scenario.targets)
     swap = scenario.rules.capture is Capture.SWAP
@@ -236,6 +267,7 @@ def generate_int(scenario: Scenario) -> str:
     w(f"    & G (({progress}) -> phase' = phase + 1)")
     w(f"    & G (!({progress}) -> phase' = phase)")
     w(f"guarantee phi_a_obj: G F phase = {n}")
+    _write_optimal(out, enc, scenario)
     return "\n".join(out) + "\n"
 
 
@@ -274,7 +306,6 @@ def _init_cell(enc: _Int | _OneHot, vehicle: str, cell: Cell) -> str:
 
 def generate_onehot(scenario: Scenario) -> str:
     """The specification of ``scenario`` with the paper's propositions."""
-    _check_supported(scenario)
     enc = _OneHot(scenario)
     n = len(scenario.targets)
     targets = scenario.targets
@@ -309,6 +340,7 @@ def generate_onehot(scenario: Scenario) -> str:
         w(f"    & G (t[{s}]' <-> (t[{s}] | (t[{s - 1}] & {on_target} & !caught)))")
     w(f"    & G (Accomplished' <-> (Accomplished | (t[{n}] & {last} & !caught)))")
     w("guarantee phi_a_obj: G F Accomplished")
+    _write_optimal(out, enc, scenario)
     return "\n".join(out) + "\n"
 
 

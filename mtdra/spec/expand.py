@@ -192,10 +192,7 @@ class Expander:
             terms.append(self.expand(q.body, binding))
         if not terms:
             return ast.BoolConst(is_forall, q.span)
-        result = terms[0]
-        for term in terms[1:]:
-            result = ast.Binary(op, result, term, q.span)
-        return result
+        return _balanced(op, terms, q.span)
 
     def bindings(self, binders: tuple[ast.Binder, ...],
                  env: Mapping[str, int]) -> list[dict[str, int]]:
@@ -220,6 +217,16 @@ class Expander:
         if close:
             message += f" (did you mean '{close[0]}'?)"
         return SpecError(message, span)
+
+
+def _balanced(op: ast.BinOp, terms: list[ast.Expr], span: Span | None) -> ast.Expr:
+    """Join ``terms`` with ``op`` as a balanced tree, so that a quantifier over thousands of
+    cells gives a formula of logarithmic depth (later stages recurse over formulas)."""
+    if len(terms) == 1:
+        return terms[0]
+    middle = len(terms) // 2
+    return ast.Binary(op, _balanced(op, terms[:middle], span),
+                      _balanced(op, terms[middle:], span), span)
 
 
 def _binding_text(env: Mapping[str, int]) -> str:
