@@ -29,7 +29,7 @@ from typing import assert_never
 
 from mtdra.errors import Span, SpecError
 from mtdra.spec import ast
-from mtdra.spec.expand import ArrayInfo, Expander, element_name
+from mtdra.spec.expand import ArrayInfo, Expander, balanced_and, element_name
 from mtdra.spec.gr1spec import GR1Part, GR1Spec, Kind, Variable
 from mtdra.spec.parser import NESTED_TOO_DEEPLY
 
@@ -157,17 +157,28 @@ class _Checker:
         classified: list[GR1Part] = []
         for conjunct in _conjuncts(formula):
             classified.extend(self.classify(part, conjunct, number))
-        results: list[GR1Part] = []
+        joined: dict[Kind, list[GR1Part]] = {}
+        results: list[GR1Part | Kind] = []
         for p in classified:
-            joinable = p.kind is not Kind.LIVENESS and p.note is None
-            twin = next((q for q in results if q.kind is p.kind and q.note is None), None)
-            if joinable and twin is not None:
-                joined = ast.Binary(ast.BinOp.AND, twin.formula, p.formula, part.span)
-                results[results.index(twin)] = GR1Part(p.side, p.kind, p.name, joined,
-                                                       part.span)
-            else:
+            if p.kind is Kind.LIVENESS or p.note is not None:
                 results.append(p)
-        return results
+            else:
+                if p.kind not in joined:
+                    joined[p.kind] = []
+                    results.append(p.kind)  # placeholder: the joined part goes here
+                joined[p.kind].append(p)
+        parts: list[GR1Part] = []
+        for item in results:
+            if isinstance(item, GR1Part):
+                parts.append(item)
+                continue
+            group = joined[item]
+            if len(group) == 1:
+                parts.append(group[0])
+            else:
+                formula = balanced_and([p.formula for p in group], part.span)
+                parts.append(GR1Part(part.side, item, part.name, formula, part.span))
+        return parts
 
     def classify(self, part: ast.Part, f: ast.Expr, number: int) -> list[GR1Part]:
         side = part.side
@@ -372,11 +383,15 @@ def _index_tuples(dims: tuple[ast.Dim, ...]) -> Iterator[tuple[int, ...]]:
 
 
 def _conjuncts(f: ast.Expr) -> Iterator[ast.Expr]:
-    if isinstance(f, ast.Binary) and f.op is ast.BinOp.AND:
-        yield from _conjuncts(f.left)
-        yield from _conjuncts(f.right)
-    else:
-        yield f
+    """The top-level conjuncts of ``f``, left to right (iterative: chains may be long)."""
+    stack = [f]
+    while stack:
+        e = stack.pop()
+        if isinstance(e, ast.Binary) and e.op is ast.BinOp.AND:
+            stack.append(e.right)
+            stack.append(e.left)
+        else:
+            yield e
 
 
 def _children(e: ast.Expr) -> tuple[ast.Expr, ...]:

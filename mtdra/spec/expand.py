@@ -229,6 +229,11 @@ def _balanced(op: ast.BinOp, terms: list[ast.Expr], span: Span | None) -> ast.Ex
                       _balanced(op, terms[middle:], span), span)
 
 
+def balanced_and(terms: list[ast.Expr], span: Span | None) -> ast.Expr:
+    """The conjunction of ``terms`` (at least one) as a balanced tree."""
+    return _balanced(ast.BinOp.AND, terms, span)
+
+
 def _binding_text(env: Mapping[str, int]) -> str:
     if not env:
         return ""
