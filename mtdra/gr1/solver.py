@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 from mtdra.errors import SpecError
 from mtdra.spec.ast import Expr, Name, Next, Side
 from mtdra.spec.gr1spec import GR1Spec, InitMode, Kind, Semantics
-from mtdra.symbolic import Node, SymbolicGame, build_game, node_count
+from mtdra.symbolic import Node, SymbolicGame, and_exists, build_game, node_count
 
 
 @dataclass(frozen=True)
@@ -79,8 +79,9 @@ class Cpre:
     def __call__(self, target: Node) -> Node:
         game, m = self.game, self.game.manager
         if self.semantics is Semantics.MEALY:
-            answer = m.exist(self._sys_next, game.sys_trans & target)
-            result = m.forall(self._env_next, ~game.env_trans | answer)
+            # ∀x'. (ρe → ∃y'. (ρs ∧ T))  =  ¬∃x'. (ρe ∧ ¬∃y'. (ρs ∧ T)): two relational products
+            answer = and_exists(m, game.sys_trans, target, self._sys_next)
+            result = ~and_exists(m, game.env_trans, ~answer, self._env_next)
         else:
             forced = m.forall(self._env_next, ~game.env_trans | (game.sys_trans & target))
             result = m.exist(self._sys_next, forced)
@@ -149,7 +150,7 @@ def solve(
     *,
     early_stop: bool = True,
     warm_start: bool = True,
-    order: str = "index",
+    order: str = "interleave",
     progress: Callable[[str], None] | None = None,
 ) -> Solution:
     """Solve the GR(1) game of ``spec`` under the given semantics and initial-condition mode.

@@ -7,7 +7,14 @@ formulas into BDDs and ``build_game`` assembles the GR(1) game of a specificatio
 from mtdra.symbolic.compiler import Compiler, IntTerm
 from mtdra.symbolic.encoding import ORDERS, Valuation, Value, VarTable, variable_order
 from mtdra.symbolic.game import SymbolicGame, build_game
-from mtdra.symbolic.manager import BACKENDS, Manager, Node, make_manager, node_count
+from mtdra.symbolic.manager import (
+    BACKENDS,
+    Manager,
+    Node,
+    and_exists,
+    make_manager,
+    node_count,
+)
 
 __all__ = [
     "BACKENDS",
@@ -20,6 +27,7 @@ __all__ = [
     "Valuation",
     "Value",
     "VarTable",
+    "and_exists",
     "build_game",
     "make_manager",
     "node_count",

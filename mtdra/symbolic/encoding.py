@@ -34,16 +34,17 @@ Value = bool | int
 Valuation = dict[str, Value]
 
 PRIME = "'"
-ORDERS = ("declaration", "index")
+ORDERS = ("declaration", "index", "interleave")
 
 
 def variable_order(variables: Sequence[Variable], order: str = "declaration") -> list[Variable]:
     """The BDD declaration order of ``variables``: ``"declaration"`` keeps it; ``"index"``
-    sorts by array indices (scalars first), ties in declaration order. Raises ``InputError``
-    for another name."""
+    sorts by array indices (scalars first), ties in declaration order; ``"interleave"`` is the
+    index order whose integer variables of equal width also have their digits interleaved
+    (``VarTable(interleave=True)``). Raises ``InputError`` for another name."""
     if order == "declaration":
         return list(variables)
-    if order == "index":
+    if order in ("index", "interleave"):
         return [v for _, v in sorted(enumerate(variables),
                                      key=lambda item: (_indices(item[1].name), item[0]))]
     raise InputError(
@@ -54,6 +55,30 @@ def variable_order(variables: Sequence[Variable], order: str = "declaration") ->
 def _indices(name: str) -> tuple[int, ...]:
     found = re.findall(r"\[(-?\d+)\]", name)
     return tuple(int(k) for k in found)
+
+
+def _digit_order(digits: dict[str, tuple[str, ...]], variables: Sequence[Variable],
+                 interleave: bool) -> list[str]:
+    """The digits of ``variables`` in BDD order. With ``interleave``, integer variables of the
+    same width form one group, placed where its first member stands, whose digits alternate
+    most significant first (``x.2, y.2, x.1, y.1, …``), so that comparisons and sums between
+    them, such as the attacker's and the defender's rows, stay small."""
+    if not interleave:
+        return [d for v in variables for d in digits[v.name]]
+    groups: dict[int, list[Variable]] = {}
+    for v in variables:
+        if not v.is_bool:
+            groups.setdefault(v.bits, []).append(v)
+    result: list[str] = []
+    placed: set[int] = set()
+    for v in variables:
+        if v.is_bool or len(groups[v.bits]) == 1:
+            result.extend(digits[v.name])
+        elif v.bits not in placed:
+            placed.add(v.bits)
+            for level in range(v.bits):
+                result.extend(digits[member.name][level] for member in groups[v.bits])
+    return result
 
 
 def _digit_names(variable: Variable) -> tuple[str, ...]:
@@ -75,6 +100,7 @@ class VarTable:
         manager: Manager,
         variables: Sequence[Variable],
         bdd_order: Sequence[Variable] | None = None,
+        interleave: bool = False,
     ) -> None:
         self.manager = manager
         self.variables: tuple[Variable, ...] = tuple(variables)
@@ -83,9 +109,9 @@ class VarTable:
         order: list[str] = []
         for variable in self.variables:
             self._digits[variable.name] = _digit_names(variable)
-        for variable in self.variables if bdd_order is None else bdd_order:
-            for digit in self._digits[variable.name]:
-                order.extend((digit, digit + PRIME))
+        for digit in _digit_order(self._digits, self.variables if bdd_order is None
+                                  else bdd_order, interleave):
+            order.extend((digit, digit + PRIME))
         manager.declare(*order)
         self.order: tuple[str, ...] = tuple(order)
         self._prime_map = {d: d + PRIME for d in order[0::2]}

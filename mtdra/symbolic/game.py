@@ -69,7 +69,7 @@ class SymbolicGame:
 
 
 def build_game(
-    spec: GR1Spec, backend: str = "cudd", reorder: bool = False, order: str = "index"
+    spec: GR1Spec, backend: str = "cudd", reorder: bool = False, order: str = "interleave"
 ) -> SymbolicGame:
     """Encode ``spec`` in a fresh manager of ``backend`` (see ``make_manager``), declaring the
     BDD variables in the named ``order`` (see ``variable_order``).
@@ -79,7 +79,7 @@ def build_game(
     """
     bdd_order = variable_order(spec.variables, order)
     manager = make_manager(backend, reorder=reorder)
-    table = VarTable(manager, spec.variables, bdd_order)
+    table = VarTable(manager, spec.variables, bdd_order, interleave=order == "interleave")
     compiler = Compiler(table)
 
     def conj(formulas: tuple[Expr, ...]) -> Node:

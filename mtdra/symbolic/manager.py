@@ -9,6 +9,7 @@ BDD nodes are typed as :data:`Node` (``Any``) because ``dd`` ships no type infor
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
 from mtdra.errors import InputError
@@ -43,6 +44,18 @@ def make_manager(backend: str = "cudd", *, reorder: bool = False) -> Manager:
         )
     manager.configure(reordering=reorder)
     return manager
+
+
+def and_exists(manager: Manager, u: Node, v: Node, qvars: Sequence[str]) -> Node:
+    """``∃ qvars. u ∧ v``: with CUDD one relational product (``Cudd_bddAndAbstract``), which
+    never builds the conjunction in full; with the pure-Python backend the plain two steps."""
+    if not qvars:
+        return u & v
+    if type(manager).__module__ == "dd.cudd":
+        import dd.cudd
+
+        return dd.cudd.and_exists(u, v, qvars)
+    return manager.exist(qvars, u & v)
 
 
 def node_count(node: Node) -> int:
