@@ -23,7 +23,9 @@ EXIT_USAGE = 2
 COMMAND_MODULES = (
     "mtdra.commands.check",
     "mtdra.commands.demo",
+    "mtdra.commands.game",
     "mtdra.commands.generate",
+    "mtdra.commands.reproduce",
     "mtdra.commands.synth",
     "verify.command",
 )

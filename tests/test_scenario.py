@@ -13,7 +13,14 @@ from mtdra.errors import InputError
 from mtdra.gr1 import solve
 from mtdra.scenario.generate import generate, generate_literal
 from mtdra.scenario.insights import explain
-from mtdra.scenario.model import Capture, Rules, Scenario, load_scenario, parse_scenario
+from mtdra.scenario.model import (
+    Capture,
+    OptimalRules,
+    Rules,
+    Scenario,
+    load_scenario,
+    parse_scenario,
+)
 from mtdra.spec import parse_spec
 from mtdra.spec.gr1spec import Semantics
 
@@ -134,3 +141,17 @@ def test_generate_cli(tmp_path: Path) -> None:
     assert "targets[1]: P94 is outside the 3 x 4 grid" in failed.stderr
     assert "Traceback" not in failed.stderr
     assert not (tmp_path / "x.gr1").exists()
+
+
+@pytest.mark.parametrize("semantics", list(Semantics), ids=lambda s: s.value)
+@pytest.mark.parametrize("rules", CASES[:4],
+                         ids=lambda r: ",".join(f"{k}={v}" for k, v in r.items()) or "paper-rules")
+def test_encodings_agree_with_optimal_rules(rules: dict[str, object],
+                                            semantics: Semantics) -> None:
+    scenario = dataclasses.replace(_small(**rules), semantics=semantics,
+                                   optimal=OptimalRules(enabled=True, alpha=1.0, beta=5.0))
+    texts = {enc: generate(scenario, enc) for enc in ("int", "onehot")}
+    assert all("guarantee phi_a_opt:" in text for text in texts.values())
+    verdicts = {enc: solve(parse_spec(text), semantics=semantics).realizable
+                for enc, text in texts.items()}
+    assert verdicts["int"] == verdicts["onehot"]

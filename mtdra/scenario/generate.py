@@ -178,23 +178,32 @@ def _header(scenario: Scenario, encoding: str) -> list[str]:
 
 
 def _optimal_rules(enc: _Int | _OneHot, scenario: Scenario) -> list[str]:
-    """phi_a_opt (Eq. 20): in every state that needs a matrix game, the attacker's next cell is
-    one of the min-max moves of that game (``mtdra.scenario.matrix``). States that share the
-    target and the attacker's cell and have the same set of moves are written as one rule."""
+    """phi_a_opt (Eq. 20): in every state that is not over, the attacker's next cell is one of
+    the min-max moves of the state's matrix game (``mtdra.scenario.matrix.game_key``: on an
+    intermediate target that is already the next target's game). States with the same phase,
+    the same attacker cell and the same set of moves are written as one rule."""
     if not scenario.optimal.enabled:
         return []
-    from mtdra.scenario.matrix import optimal_moves
+    import itertools
+
+    from mtdra.scenario.matrix import game_key, optimal_moves
 
     optimal = optimal_moves(scenario)
+    cells = scenario.cells()
     groups: dict[tuple[int, Cell, tuple[Cell, ...]], list[tuple[Cell, ...]]] = {}
-    for (a, ds, s), moves in optimal.moves.items():
-        groups.setdefault((s, a, moves), []).append(ds)
+    for phase in range(len(scenario.targets)):
+        for a in cells:
+            for ds in itertools.product(cells, repeat=len(scenario.defenders)):
+                key = game_key(scenario, a, ds, phase)
+                if key is not None:
+                    groups.setdefault((phase, a, optimal.moves[key]), []).append(ds)
     n = len(scenario.targets)
     rules: list[str] = []
-    for (s, a, moves), positions in sorted(groups.items()):
+    for (phase, a, moves), positions in sorted(groups.items()):
         if isinstance(enc, _Int):
-            current = f"phase = {s - 1}"
+            current = f"phase = {phase}"
         else:
+            s = phase + 1
             current = f"t[{s}] & !t[{s + 1}]" if s < n else f"t[{n}] & !Accomplished"
         where = " | ".join(
             "(" + " & ".join(enc.at(d, cell) for d, cell in zip(enc.defenders, ds, strict=True))
