@@ -23,9 +23,13 @@ EXIT_USAGE = 2
 COMMAND_MODULES = (
     "mtdra.commands.check",
     "mtdra.commands.demo",
+    "mtdra.commands.export",
     "mtdra.commands.game",
     "mtdra.commands.generate",
+    "mtdra.commands.importer",
+    "mtdra.commands.plot",
     "mtdra.commands.reproduce",
+    "mtdra.commands.simulate",
     "mtdra.commands.synth",
     "verify.command",
 )

@@ -339,10 +339,10 @@ def test_game_cli_bad_input_exits_2(args: list[str], message: str) -> None:
 # --- mtdra reproduce
 
 def test_reproduce_is_byte_identical(tmp_path: Path) -> None:
-    first, second = tmp_path / "a.md", tmp_path / "b.md"
+    # One run of the command against this process's render(): with the committed file (written
+    # by an earlier run, see the next test) that is three runs giving the same bytes.
+    first = tmp_path / "a.md"
     assert mtdra("reproduce", "-o", first).returncode == 0
-    assert mtdra("reproduce", "-o", second).returncode == 0
-    assert first.read_bytes() == second.read_bytes()
     assert first.read_text(encoding="utf-8") == render()
 
 
@@ -364,3 +364,13 @@ def test_reproduce_unwritable_exits_2(tmp_path: Path) -> None:
     result = mtdra("reproduce", "-o", tmp_path / "missing" / "r.md")
     assert result.returncode == 2
     assert "cannot write the file" in result.stderr
+
+
+def test_reproduction_reports_the_fig3_findings() -> None:
+    text = render()
+    fig3a = text.split("### Fig. 3 (a)")[1].split("### Fig. 3 (b)")[0]
+    assert "| mealy, no optimal rules | reproduces the run exactly |" in fig3a
+    assert "| 5 | 9 of 10 moves | step 8: P37 -> P47, min-max moves P38 |" in fig3a
+    fig3b = text.split("### Fig. 3 (b)")[1].split("## Realizability")[0]
+    assert "| mealy, no optimal rules | diverges at step 7 |" in fig3b
+    assert "| no | same_cell | alpha = 1, beta = 5 | mealy | unrealizable |" in text

@@ -1,7 +1,10 @@
-"""``mtdra-verify strategy.json [--spec SPEC] [--json]``: re-check a strategy independently.
+"""``mtdra-verify strategy.json [--spec SPEC] [--scenario SCENARIO] [--json]``: re-check a
+strategy independently.
 
 The spec is the one embedded in the strategy file (``spec.text``) unless ``--spec`` names a
-file. The strategy is checked against every environment (see ``verify.strategy_check``).
+file. The strategy is checked against every environment (see ``verify.strategy_check``). With
+``--scenario`` the strategy is also checked against the scenario's game itself, against every
+defender its rules allow (``verify.objective``); both checks must pass.
 Exit codes: 0 verified, 1 violated (a counterexample is printed), 2 bad input (the error is
 printed as ``file: error: ...``, without a traceback).
 """
@@ -16,6 +19,7 @@ from pathlib import Path
 
 from mtdra.errors import InputError, MtdraError, Span
 from mtdra.spec.gr1spec import GR1Spec
+from verify.objective import ObjectiveResult, check_objective
 from verify.report import CheckResult
 from verify.strategy_check import check_strategy
 from verify.strategy_file import read_spec_source
@@ -32,17 +36,48 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--spec", metavar="SPEC",
         help="check against this spec file instead of the text embedded in the strategy",
     )
+    parser.add_argument(
+        "--scenario", metavar="SCENARIO",
+        help="also check the scenario's objective (YAML): never captured, targets in order",
+    )
     parser.add_argument("--json", action="store_true", help="print the verdict as JSON")
 
 
 def run(args: argparse.Namespace) -> int:
     """Check one strategy and print the verdict; MtdraError on bad input."""
     result = verify_file(Path(args.strategy), None if args.spec is None else Path(args.spec))
+    scenario_path = getattr(args, "scenario", None)
+    if scenario_path is None:
+        if args.json:
+            sys.stdout.write(json.dumps(result.to_json(), indent=1) + "\n")
+        else:
+            sys.stdout.write(result.report() + "\n")
+        return EXIT_VERIFIED if result.ok else EXIT_VIOLATED
+    objective = verify_objective_file(Path(args.strategy), Path(scenario_path))
+    ok = result.ok and objective.ok
     if args.json:
-        sys.stdout.write(json.dumps(result.to_json(), indent=1) + "\n")
+        both = {"verdict": "verified" if ok else "violated", "spec": result.to_json(),
+                "objective": objective.to_json()}
+        sys.stdout.write(json.dumps(both, indent=1) + "\n")
     else:
-        sys.stdout.write(result.report() + "\n")
-    return EXIT_VERIFIED if result.ok else EXIT_VIOLATED
+        sys.stdout.write(f"spec: {result.report()}\nscenario: {objective.report()}\n")
+    return EXIT_VERIFIED if ok else EXIT_VIOLATED
+
+
+def verify_objective_file(strategy_path: Path, scenario_path: Path) -> ObjectiveResult:
+    """Load a strategy file and a scenario and check the scenario's objective."""
+    from mtdra.scenario.model import load_scenario
+
+    scenario = load_scenario(scenario_path)
+    where = str(strategy_path)
+    try:
+        data = json.loads(strategy_path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
+        raise InputError(f"cannot read {where}: {error}") from None
+    try:
+        return check_objective(data, scenario)
+    except InputError as error:
+        raise error.located(where, None) from None
 
 
 def verify_file(strategy_path: Path, spec_path: Path | None = None) -> CheckResult:
@@ -81,7 +116,8 @@ def _load_spec(data: object, spec_path: Path | None, where: str) -> GR1Spec:
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="mtdra-verify",
-        description="Check a strategy against its GR(1) spec, for every environment.",
+        description="Check a strategy against its GR(1) spec, for every environment "
+                    "(and, with --scenario, against the scenario's game).",
     )
     add_arguments(parser)
     args = parser.parse_args(argv)

@@ -10,6 +10,8 @@ and append it to ``SECTIONS``.
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import functools
 import itertools
 import math
 from collections.abc import Callable, Sequence
@@ -29,7 +31,16 @@ from mtdra.scenario.matrix import (
     minmax,
     optimal_moves,
 )
-from mtdra.scenario.model import Cell, Scenario, cell_label, load_scenario
+from mtdra.scenario.model import Cell, OptimalRules, Scenario, cell_label, load_scenario
+from mtdra.scenario.study import (
+    FIG3,
+    divergence,
+    minmax_steps,
+    option_table,
+    play_strategy,
+    strategy_data,
+)
+from mtdra.spec.gr1spec import Semantics
 from mtdra.strategy import write_text_atomic
 
 DEFAULT_OUTPUT = Path("docs") / "reproduction.md"
@@ -68,6 +79,10 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    folder = Path(args.output).parent
+    if not folder.is_dir():
+        raise InputError(f"cannot write the file: no folder {folder}",
+                         filename=str(args.output))
     text = render()
     try:
         write_text_atomic(Path(args.output), text)
@@ -77,8 +92,9 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+@functools.cache
 def render() -> str:
-    """The whole document."""
+    """The whole document (computed once per process)."""
     head = ("# Reproduction of the paper's numbers\n\n"
             "Written by `mtdra reproduce` from computed results; do not edit by hand "
             "(`tests/test_matrix.py` compares this file with a fresh run). The paper's printed "
@@ -343,4 +359,83 @@ def section_remark1() -> str:
     return "\n".join(lines)
 
 
-SECTIONS: list[Callable[[], str]] = [section_example2, section_remark1]
+# -- Fig. 3 and the modelling options (computed by mtdra.scenario.study)
+
+BETA_SWEEP = (1.0, 2.0, 5.0, 10.0)
+"""beta / alpha values of the sweep (alpha = 1); the paper uses beta = 5."""
+
+
+def _variants(base: Scenario) -> list[tuple[str, Scenario]]:
+    variants: list[tuple[str, Scenario]] = []
+    for semantics in Semantics:
+        variants.append((f"{semantics.value}, no optimal rules",
+                         dataclasses.replace(base, semantics=semantics)))
+        for beta in BETA_SWEEP:
+            optimal = OptimalRules(enabled=True, alpha=1.0, beta=beta)
+            variants.append((f"{semantics.value}, optimal rules, alpha = 1, beta = {beta:g}",
+                             dataclasses.replace(base, semantics=semantics, optimal=optimal)))
+    return variants
+
+
+def section_fig3() -> str:
+    base = example1()
+    lines = ["## Fig. 3: the attacker's runs against the paper's defender sequences", "",
+             "Each of our strategies (integer encoding of `paper_example1.yaml`, synthesized "
+             "with the setting named) is driven by the paper's defender sequence; its attacker "
+             "cells are compared with the paper's, step by step. Step 0 is the start.", ""]
+    for name, (defender, paper) in FIG3.items():
+        lines += [f"### Fig. 3 ({name})", "",
+                  f"- defender: {_cells(defender)}", f"- paper's attacker: {_cells(paper)}", ""]
+        rows: list[list[str]] = []
+        for label, scenario in _variants(base):
+            data = strategy_data(scenario)
+            if data is None:
+                rows.append([label, "unrealizable: no strategy", "-"])
+                continue
+            run = play_strategy(data, defender)
+            k = divergence(run, paper)
+            verdict = "reproduces the run exactly" if k is None else f"diverges at step {k}"
+            rows.append([label, verdict, _cells(run)])
+        lines += _table(["setting", "against the paper's run", "our attacker"], rows)
+        lines.append("")
+        lines += ["Is each of the paper's attacker moves a min-max move (Eq. 18) of its state's "
+                  "matrix game? (alpha = 1)", ""]
+        sweep: list[list[str]] = []
+        for beta in BETA_SWEEP:
+            steps = minmax_steps(base, paper, defender, 1.0, beta)
+            bad = [st for st in steps if not st.consistent]
+            if not bad:
+                sweep.append([f"{beta:g}", f"all {len(steps)} moves", "-"])
+            else:
+                first = bad[0]
+                sweep.append([f"{beta:g}", f"{len(steps) - len(bad)} of {len(steps)} moves",
+                              f"step {first.step}: {cell_label(first.attacker)} -> "
+                              f"{cell_label(first.chosen)}, min-max moves "
+                              f"{_cells(first.argmin)}"])
+        lines += _table(["beta", "min-max moves", "first move that is not"], sweep)
+        lines.append("")
+    return "\n".join(lines)
+
+
+def section_options() -> str:
+    base = example1()
+    lines = ["## Realizability of Example 1 under each modelling option", "",
+             "Integer encoding, the paper's targets and starts, attacker may not stay, "
+             "4-neighbourhood; every verdict from `mtdra.gr1.solve`. The reason is the "
+             "insight `mtdra generate --explain` states, or what the counterstrategy's "
+             "losing play shows.", ""]
+    rows: list[list[str]] = []
+    for row in option_table(base, (1.0, 5.0)):
+        optimal = (f"alpha = {row.optimal.alpha:g}, beta = {row.optimal.beta:g}"
+                   if row.optimal.enabled else "off")
+        rows.append([_yes(row.rules.defender_may_stay), row.rules.capture.value, optimal,
+                     row.semantics.value, "realizable" if row.realizable else "unrealizable",
+                     row.reason])
+    lines += _table(["defender may stay", "capture", "optimal rules", "semantics", "verdict",
+                     "reason"], rows)
+    lines.append("")
+    return "\n".join(lines)
+
+
+SECTIONS: list[Callable[[], str]] = [section_example2, section_remark1, section_fig3,
+                                     section_options]

@@ -27,7 +27,7 @@ class SynthOptions:
     init: InitMode = InitMode.FORALL_EXISTS
     backend: str = "cudd"
     reorder: bool = False
-    order: str = "interleave"
+    order: str = "index"
     output: str | None = None
     symbolic: str | None = None
     counterstrategy: str | None = None
@@ -57,11 +57,12 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--reorder", action="store_true",
                         help="enable dynamic variable reordering (off by default)")
     parser.add_argument("--order", choices=["declaration", "index", "interleave"],
-                        default="interleave",
-                        help="BDD variable order: interleave (default) puts array elements "
-                             "with equal indices side by side and interleaves the digits of "
-                             "integers of equal width; index does the first only; declaration "
-                             "keeps the declaration order")
+                        default="index",
+                        help="BDD variable order: index (default) puts array elements with "
+                             "equal indices side by side; interleave also interleaves the digits "
+                             "of integers of equal width (much faster on one-defender grids, "
+                             "much slower with many such integers); declaration keeps the "
+                             "declaration order")
     parser.add_argument("-v", "--verbose", action="store_true",
                         help="also print BDD sizes of every part and the losing play")
     parser.set_defaults(func=run)

@@ -205,12 +205,38 @@ def _optimal_rules(enc: _Int | _OneHot, scenario: Scenario) -> list[str]:
         else:
             s = phase + 1
             current = f"t[{s}] & !t[{s + 1}]" if s < n else f"t[{n}] & !Accomplished"
-        where = " | ".join(
-            "(" + " & ".join(enc.at(d, cell) for d, cell in zip(enc.defenders, ds, strict=True))
-            + ")" for ds in sorted(positions))
+        where = _positions(enc, sorted(positions))
         then = " | ".join(f"({enc.at('a', m, chr(39))})" for m in moves)
         rules.append(f"G (({current} & {enc.at('a', a)} & !caught & ({where})) -> ({then}))")
     return rules
+
+
+def _positions(enc: _Int | _OneHot, positions: list[tuple[Cell, ...]]) -> str:
+    """The disjunction "the defenders stand on one of ``positions``". With one defender in the
+    integer encoding, cells of one row are written as column ranges, which keeps phi_a_opt
+    several times shorter."""
+    if isinstance(enc, _Int) and len(enc.defenders) == 1:
+        (d,) = enc.defenders
+        by_row: dict[int, list[int]] = {}
+        for (cell,) in positions:
+            by_row.setdefault(cell[0], []).append(cell[1])
+        terms: list[str] = []
+        for row, cols in sorted(by_row.items()):
+            start = prev = cols[0]
+            for col in [*cols[1:], None]:
+                if col is not None and col == prev + 1:
+                    prev = col
+                    continue
+                if start == prev:
+                    terms.append(f"({d}r = {row} & {d}c = {start})")
+                else:
+                    terms.append(f"({d}r = {row} & {d}c >= {start} & {d}c <= {prev})")
+                if col is not None:
+                    start = prev = col
+        return " | ".join(terms)
+    return " | ".join(
+        "(" + " & ".join(enc.at(d, cell) for d, cell in zip(enc.defenders, ds, strict=True))
+        + ")" for ds in positions)
 
 
 def _write_optimal(out: list[str], enc: _Int | _OneHot, scenario: Scenario) -> None:
@@ -301,7 +327,11 @@ def _environment(out: list[str], enc: _Int | _OneHot, scenario: Scenario) -> Non
     if swap:
         copies = [enc.copy("pa", "a")] + [enc.copy(pd, d) for pd, d in
                                           zip(enc.prev_defenders, enc.defenders, strict=True)]
-        w("assume phi_d_mem: G (" + " & ".join(copies) + ")   # previous cells, for swap capture")
+        holds = [enc.stay(v) for v in ["pa", *enc.prev_defenders]]
+        # Previous cells, for swap capture; frozen once the game is over, so that a capture
+        # stays a capture.
+        w("assume phi_d_mem: G (!over -> (" + " & ".join(copies) + "))")
+        w("    & G (over -> (" + " & ".join(holds) + "))")
     w("assume phi_d_obj: G F true")
     w("")
 

@@ -69,7 +69,7 @@ class SymbolicGame:
 
 
 def build_game(
-    spec: GR1Spec, backend: str = "cudd", reorder: bool = False, order: str = "interleave"
+    spec: GR1Spec, backend: str = "cudd", reorder: bool = False, order: str = "index"
 ) -> SymbolicGame:
     """Encode ``spec`` in a fresh manager of ``backend`` (see ``make_manager``), declaring the
     BDD variables in the named ``order`` (see ``variable_order``).

@@ -1,0 +1,550 @@
+"""Read Slugs' two input formats (``.structuredslugs``, ``.slugsin``) into our DSL text.
+
+The structured format is read with the grammar of Slugs' ``tools/StructuredSlugsParser/
+grammar.wi`` (binary operators left-associative; ``+``/``-`` right-recursive; the unary
+operators ``! ~ X next ()`` bind tightest); ``slugsin`` as in ``doc/input_formats.md`` (prefix
+notation, memory buffers ``$ n`` and ``? i``). Sections are read as Slugs reads them: one part
+per line; ``*_TRANS`` lines become ``G φ``, ``*_LIVENESS`` lines ``G F φ``.
+
+In ``slugsin``, bits named ``x@0.lo.hi``, ``x@1``, ... are read back as one integer ``x`` with
+domain ``lo..hi``, and a bit is written as a condition on ``x`` (a ``define``); each memory buffer
+slot becomes a ``define``. Names go through :func:`exporters.slugs_names.from_slugs`.
+
+Every problem is a ``SlugsImportError`` (a ``SpecError``) at ``file:line:col``. The result is
+DSL text that our checker accepts (it is checked before it is returned).
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from exporters.slugs_names import from_slugs, parse_bit
+from mtdra.errors import Span, SpecError
+from mtdra.spec import ast, parse_spec, print_expr
+
+SECTIONS = ("INPUT", "OUTPUT", "ENV_INIT", "SYS_INIT", "ENV_TRANS", "SYS_TRANS",
+            "ENV_LIVENESS", "SYS_LIVENESS")
+
+
+class SlugsImportError(SpecError):
+    """A Slugs file that we cannot read."""
+
+
+@dataclass
+class _Line:
+    number: int
+    col: int
+    text: str
+
+
+@dataclass
+class _Var:
+    name: str  # our name
+    owner: ast.Owner
+    lo: int = 0
+    hi: int = 1
+    is_bool: bool = True
+    bits: set[int] = field(default_factory=set)
+
+
+class _Reader:
+    def __init__(self, text: str, filename: str) -> None:
+        self.text = text
+        self.filename = filename
+        self.sections: dict[str, list[_Line]] = {s: [] for s in SECTIONS}
+        self.vars: dict[str, _Var] = {}  # by Slugs name (for slugsin: base of the bits)
+        self.order: list[str] = []
+        self.defines: list[str] = []
+        self.parts: list[str] = []
+
+    def error(self, message: str, line: int, col: int, width: int = 1) -> SlugsImportError:
+        return SlugsImportError(message, Span(line, col, line, col + max(width, 1)),
+                                filename=self.filename, source=self.text)
+
+    def split_sections(self) -> None:
+        current: str | None = None
+        for number, raw in enumerate(self.text.splitlines(), start=1):
+            body = raw.split("#", 1)[0]
+            stripped = body.strip()
+            if not stripped:
+                continue
+            col = len(body) - len(body.lstrip()) + 1
+            if stripped.startswith("[") and stripped.endswith("]") and " " not in stripped:
+                current = stripped[1:-1]
+                if current not in self.sections:
+                    raise self.error(f"unknown or unsupported section [{current}]", number,
+                                     col, len(stripped))
+                continue
+            if current is None:
+                raise self.error("text before the first section", number, col, len(stripped))
+            self.sections[current].append(_Line(number, col, stripped))
+
+    def declare(self, slugs_name: str, var: _Var, line: _Line) -> None:
+        if slugs_name in self.vars:
+            raise self.error(f"variable {slugs_name!r} declared twice", line.number, line.col,
+                             len(line.text))
+        self.vars[slugs_name] = var
+        self.order.append(slugs_name)
+
+    def our_name(self, slugs_name: str, line: _Line) -> str:
+        name = from_slugs(slugs_name)
+        if name is None:
+            raise self.error(f"{slugs_name!r} cannot be a variable name in mtdra (names are "
+                             "letters, digits and _, array elements a.1.2)", line.number,
+                             line.col, len(slugs_name))
+        return name
+
+    def finish(self, spec_name: str) -> str:
+        """Our DSL text; arrays are declared from their elements."""
+        lines = [f"spec {spec_name}"] if spec_name else []
+        lines += self._declarations()
+        lines += self.defines
+        lines += self.parts
+        text = "\n".join(lines) + "\n"
+        try:
+            parse_spec(text, f"<imported from {self.filename}>")
+        except SpecError as error:
+            raise SlugsImportError(f"the imported spec does not check: {error.message}",
+                                   filename=self.filename) from None
+        return text
+
+    def _declarations(self) -> list[str]:
+        groups: dict[tuple[str, ast.Owner, str], list[tuple[int, ...]]] = {}
+        firsts: list[tuple[str, ast.Owner, str]] = []
+        for slugs_name in self.order:
+            var = self.vars[slugs_name]
+            base, _, rest = var.name.partition("[")
+            indices = tuple(int(i) for i in re.findall(r"-?[0-9]+", rest)) if rest else ()
+            kind = "bool" if var.is_bool else f"{var.lo}..{var.hi}"
+            key = (base, var.owner, kind)
+            if key not in groups:
+                if any(k[0] == base for k in groups):
+                    raise SlugsImportError(f"array {base!r} mixes owners or types",
+                                           filename=self.filename)
+                groups[key] = []
+                firsts.append(key)
+            groups[key].append(indices)
+        out = []
+        for key in firsts:
+            base, owner, kind = key
+            members = groups[key]
+            dims = ""
+            if members[0]:
+                ranks = {len(m) for m in members}
+                bounds = [(min(m[d] for m in members), max(m[d] for m in members))
+                          for d in range(len(members[0]))]
+                size = 1
+                for lo, hi in bounds:
+                    size *= hi - lo + 1
+                if len(ranks) != 1 or size != len(set(members)):
+                    raise SlugsImportError(f"the elements of {base!r} do not form a full "
+                                           "array", filename=self.filename)
+                dims = "".join(f"[{lo}..{hi}]" for lo, hi in bounds)
+            out.append(f"{owner.value} {base}{dims} : {kind}")
+        return out
+
+    def add_part(self, section: str, formula: ast.Expr, line: _Line,
+                 reads: set[tuple[str, bool]]) -> None:
+        env_names = {v.name for v in self.vars.values() if v.owner is ast.Owner.ENV}
+        for name, primed in sorted(reads):
+            bad = None
+            if section == "ENV_INIT" and (primed or name not in env_names):
+                bad = "ENV_INIT may read current inputs only"
+            elif section == "SYS_INIT" and primed:
+                bad = "SYS_INIT may not read next values"
+            elif section == "ENV_TRANS" and primed and name not in env_names:
+                bad = "ENV_TRANS may not read next outputs"
+            if bad:
+                shown = name + ("'" if primed else "")
+                raise self.error(f"{bad} (it reads {shown})", line.number, line.col,
+                                 len(line.text))
+        side = "assume" if section.startswith("ENV") else "guarantee"
+        if section.endswith("TRANS"):
+            formula = ast.Temporal(ast.TempOp.ALWAYS, formula)
+        elif section.endswith("LIVENESS"):
+            formula = ast.Temporal(ast.TempOp.ALWAYS, ast.Temporal(ast.TempOp.EVENTUALLY, formula))
+        self.parts.append(f"{side} {print_expr(formula)}")
+
+
+def _spec_name(filename: str) -> str:
+    stem = re.sub(r"[^A-Za-z0-9_]", "_", Path(filename).stem)
+    return stem if re.match(r"[A-Za-z_]", stem) else f"s_{stem}"
+
+
+# --- structuredslugs ---------------------------------------------------------------------
+
+_TOKEN = re.compile(r"\s*(?:(?P<id>[a-zA-Z_.'@][a-zA-Z0-9_.'@]*)|(?P<num>[0-9]+)|"
+                    r"(?P<op><-->|<->|-->|->|<=|>=|!=|&&|\|\||/\\|\\/|\[\]|<>|\(\)|[()\[\]!~&|^<>=+\-*/]))")
+_WORDS = {"TRUE", "FALSE", "X", "next", "F", "G", "U", "W", "LEASTSIGNIFICANTBITOVERWRITES"}
+_CMP = {"=": ast.CmpOp.EQ, "!=": ast.CmpOp.NE, "<": ast.CmpOp.LT, "<=": ast.CmpOp.LE,
+        ">": ast.CmpOp.GT, ">=": ast.CmpOp.GE}
+
+
+@dataclass
+class _Tok:
+    kind: str  # "id", "num", "op", "word", "end"
+    text: str
+    col: int
+
+
+class _Backtrack(Exception):
+    pass
+
+
+class _Infix:
+    """Recursive-descent parser of one structured Slugs formula."""
+
+    def __init__(self, reader: _Reader, line: _Line) -> None:
+        self.reader = reader
+        self.line = line
+        self.tokens = self._lex(line.text)
+        self.pos = 0
+        self.reads: set[tuple[str, bool]] = set()
+        self.furthest = 0
+
+    def _lex(self, text: str) -> list[_Tok]:
+        tokens: list[_Tok] = []
+        at = 0
+        while at < len(text):
+            if text[at:].strip() == "":
+                break
+            match = _TOKEN.match(text, at)
+            if match is None:
+                col = self.line.col + len(text) - len(text[at:].lstrip()) - 0
+                raise self.reader.error(f"unexpected character {text[at:].lstrip()[0]!r}",
+                                        self.line.number, col)
+            kind = match.lastgroup or "op"
+            value = match.group(kind)
+            col = self.line.col + match.start(kind)
+            tokens.append(_Tok("word" if kind == "id" and value in _WORDS else kind, value, col))
+            at = match.end()
+        tokens.append(_Tok("end", "", self.line.col + len(text)))
+        return tokens
+
+    def peek(self) -> _Tok:
+        return self.tokens[self.pos]
+
+    def take(self) -> _Tok:
+        tok = self.tokens[self.pos]
+        self.pos += 1
+        self.furthest = max(self.furthest, self.pos)
+        return tok
+
+    def fail(self, message: str, tok: _Tok) -> SlugsImportError:
+        return self.reader.error(message, self.line.number, tok.col, len(tok.text))
+
+    def parse(self) -> ast.Expr:
+        try:
+            result = self.biimplication()
+        except _Backtrack:
+            tok = self.tokens[max(0, min(self.furthest, len(self.tokens)) - 1)]
+            raise self.fail(f"cannot read the formula here ({tok.text or 'end of line'!r})",
+                            tok) from None
+        if self.peek().kind != "end":
+            raise self.fail(f"unexpected {self.peek().text!r}", self.peek())
+        return result
+
+    def _left(self, ops: set[str], sub: str, make: ast.BinOp | None) -> ast.Expr:
+        left = getattr(self, sub)()
+        while self.peek().kind == "op" and self.peek().text in ops:
+            self.take()
+            right = getattr(self, sub)()
+            left = (ast.Binary(make, left, right) if make is not None
+                    else ast.Compare(ast.CmpOp.NE, left, right))
+        return left  # type: ignore[no-any-return]
+
+    def biimplication(self) -> ast.Expr:
+        return self._left({"<->", "<-->"}, "implication", ast.BinOp.IFF)
+
+    def implication(self) -> ast.Expr:
+        return self._left({"->", "-->"}, "xor", ast.BinOp.IMPLIES)
+
+    def xor(self) -> ast.Expr:
+        return self._left({"^"}, "disjunction", None)
+
+    def disjunction(self) -> ast.Expr:
+        return self._left({"|", "||", "\\/"}, "conjunction", ast.BinOp.OR)
+
+    def conjunction(self) -> ast.Expr:
+        return self._left({"&", "&&", "/\\"}, "unary", ast.BinOp.AND)
+
+    def unary(self) -> ast.Expr:
+        tok = self.peek()
+        if tok.kind == "op" and tok.text in ("!", "~"):
+            self.take()
+            return ast.Not(self.unary())
+        if (tok.kind == "word" and tok.text in ("X", "next")) or (
+                tok.kind, tok.text) == ("op", "()"):
+            self.take()
+            return ast.Next(self.unary())
+        if (tok.kind == "word" and tok.text in ("F", "G", "U", "W")) or (
+                tok.kind == "op" and tok.text in ("[]", "<>")):
+            raise self.fail(f"temporal operator {tok.text!r}: a Slugs section line is a GR(1) "
+                            "part without temporal operators", tok)
+        result = self.atomic()
+        follow = self.peek()
+        if follow.kind == "word" and follow.text in ("U", "W"):
+            raise self.fail(f"temporal operator {follow.text!r} is not GR(1)", follow)
+        return result
+
+    def atomic(self) -> ast.Expr:
+        start = self.pos
+        tok = self.peek()
+        if tok.kind in ("num", "id") or (tok.kind, tok.text) == ("op", "("):
+            try:
+                return self.comparison()
+            except _Backtrack:
+                self.pos = start
+        tok = self.take()
+        if tok.kind == "word" and tok.text in ("TRUE", "FALSE"):
+            return ast.BoolConst(tok.text == "TRUE")
+        if tok.kind == "op" and tok.text in ("(", "["):
+            inner = self.biimplication()
+            close = self.take()
+            if close.text != {"(": ")", "[": "]"}[tok.text]:
+                raise _Backtrack
+            return inner
+        if tok.kind == "id":
+            var, primed = self.variable(tok)
+            if not var.is_bool:
+                raise _Backtrack
+            self.reads.add((var.name, primed))
+            name: ast.Expr = ast.Name(var.name)
+            return ast.Next(name) if primed else name
+        raise _Backtrack
+
+    def variable(self, tok: _Tok) -> tuple[_Var, bool]:
+        primed = tok.text.endswith("'")
+        base = tok.text[:-1] if primed else tok.text
+        var = self.reader.vars.get(base)
+        if var is None or "'" in base:
+            raise self.fail(f"undeclared variable {base!r}", tok)
+        return var, primed
+
+    def comparison(self) -> ast.Expr:
+        left = self.number()
+        tok = self.take()
+        if tok.kind != "op" or tok.text not in _CMP:
+            raise _Backtrack
+        op, right = _CMP[tok.text], self.number()
+        if op in (ast.CmpOp.EQ, ast.CmpOp.NE):
+            # Our checker refuses ``x = 9`` for 9 outside x's domain (a likely typo); Slugs
+            # reads it as never true, and so do we, writing the constant.
+            for var_side, lit in ((left, right), (right, left)):
+                inner = var_side.arg if isinstance(var_side, ast.Next) else var_side
+                if isinstance(inner, ast.Name) and isinstance(lit, ast.IntConst):
+                    var = next(v for v in self.reader.vars.values() if v.name == inner.name)
+                    if not var.lo <= lit.value <= var.hi:
+                        return ast.BoolConst(op is ast.CmpOp.NE)
+        return ast.Compare(op, left, right)
+
+    def number(self) -> ast.Expr:
+        left = self.atomic_number()
+        tok = self.peek()
+        if tok.kind == "op" and tok.text in ("+", "-"):
+            self.take()
+            op = ast.ArithOp.ADD if tok.text == "+" else ast.ArithOp.SUB
+            return ast.Arith(op, left, self.number())
+        if tok.kind == "op" and tok.text in ("*", "/"):
+            raise self.fail(f"{tok.text!r} is not supported by mtdra", tok)
+        return left
+
+    def atomic_number(self) -> ast.Expr:
+        tok = self.take()
+        if tok.kind == "num":
+            return ast.IntConst(int(tok.text))
+        if tok.kind == "id":
+            var, primed = self.variable(tok)
+            if var.is_bool:
+                raise _Backtrack
+            self.reads.add((var.name, primed))
+            name: ast.Expr = ast.Name(var.name)
+            return ast.Next(name) if primed else name
+        if (tok.kind, tok.text) == ("op", "("):
+            inner = self.number()
+            if self.take().text != ")":
+                raise _Backtrack
+            return inner
+        raise _Backtrack
+
+
+def read_structuredslugs(text: str, filename: str = "<input>") -> str:
+    """Our DSL text for a ``.structuredslugs`` file; raises ``SlugsImportError``."""
+    reader = _Reader(text, filename)
+    reader.split_sections()
+    for section, owner in (("INPUT", ast.Owner.ENV), ("OUTPUT", ast.Owner.SYS)):
+        for line in reader.sections[section]:
+            found = re.fullmatch(r"([^\s:]+)\s*(?::\s*(-?[0-9]+)\s*\.\.\.\s*(-?[0-9]+))?",
+                                 line.text)
+            if found is None:
+                raise reader.error("expected 'name' or 'name:lo...hi'", line.number, line.col,
+                                   len(line.text))
+            name = reader.our_name(found.group(1), line)
+            if found.group(2) is None:
+                reader.declare(found.group(1), _Var(name, owner), line)
+                continue
+            lo, hi = int(found.group(2)), int(found.group(3))
+            if lo > hi:
+                raise reader.error(f"empty domain {lo}...{hi}", line.number, line.col,
+                                   len(line.text))
+            reader.declare(found.group(1), _Var(name, owner, lo, hi, is_bool=False), line)
+    for section in SECTIONS[2:]:
+        for line in reader.sections[section]:
+            parser = _Infix(reader, line)
+            formula = parser.parse()
+            reader.add_part(section, formula, line, parser.reads)
+    return reader.finish(_spec_name(filename))
+
+
+# --- slugsin -----------------------------------------------------------------------------
+
+
+class _Prefix:
+    """Reader of one slugsin formula (prefix notation with memory buffers)."""
+
+    def __init__(self, reader: _Reader, line: _Line, bits: dict[str, tuple[_Var, int]],
+                 bit_defines: dict[tuple[str, int], str], counter: list[int]) -> None:
+        self.reader = reader
+        self.line = line
+        self.bits = bits
+        self.bit_defines = bit_defines
+        self.counter = counter
+        self.tokens = [(m.group(0), m.start() + line.col) for m in re.finditer(r"\S+", line.text)]
+        self.pos = 0
+        self.buffers: list[list[str]] = []
+        self.reads: set[tuple[str, bool]] = set()
+
+    def fail(self, message: str, at: int | None = None) -> SlugsImportError:
+        if at is None:
+            at = min(self.pos, len(self.tokens) - 1)
+        text, col = self.tokens[at] if self.tokens else ("", self.line.col)
+        return self.reader.error(message, self.line.number, col, len(text))
+
+    def parse(self) -> ast.Expr:
+        result = self.expr()
+        if self.pos != len(self.tokens):
+            raise self.fail(f"unexpected {self.tokens[self.pos][0]!r} after a whole formula")
+        return result
+
+    def take(self) -> str:
+        if self.pos >= len(self.tokens):
+            raise self.reader.error("the formula ends too early", self.line.number,
+                                    self.line.col + len(self.line.text))
+        self.pos += 1
+        return self.tokens[self.pos - 1][0]
+
+    def expr(self) -> ast.Expr:
+        at = self.pos
+        tok = self.take()
+        if tok == "!":
+            return ast.Not(self.expr())
+        if tok in ("&", "|"):
+            op = ast.BinOp.AND if tok == "&" else ast.BinOp.OR
+            return ast.Binary(op, self.expr(), self.expr())
+        if tok == "^":
+            return ast.Compare(ast.CmpOp.NE, self.expr(), self.expr())
+        if tok in ("0", "1"):
+            return ast.BoolConst(tok == "1")
+        if tok == "$":
+            return self.memory(at)
+        if tok == "?":
+            return self.recall(at)
+        return self.name(tok, at)
+
+    def memory(self, at: int) -> ast.Expr:
+        count = self.take()
+        if not count.isdigit() or int(count) == 0:
+            raise self.fail("'$' needs a positive number of formulas", at + 1)
+        slots: list[str] = []
+        self.buffers.append(slots)
+        for _ in range(int(count)):
+            body = self.expr()
+            self.counter[0] += 1
+            name = f"slugs_m{self.counter[0]}"
+            self.reader.defines.append(f"define {name} := {print_expr(body)}")
+            slots.append(name)
+        self.buffers.pop()
+        return ast.Name(slots[-1])
+
+    def recall(self, at: int) -> ast.Expr:
+        index = self.take()
+        if not self.buffers:
+            raise self.fail("'?' outside a memory buffer '$'", at)
+        if not index.isdigit() or int(index) >= len(self.buffers[-1]):
+            raise self.fail(f"'? {index}' does not name an earlier formula of the buffer", at)
+        return ast.Name(self.buffers[-1][int(index)])
+
+    def name(self, tok: str, at: int) -> ast.Expr:
+        primed = tok.endswith("'")
+        base = tok[:-1] if primed else tok
+        found = self.bits.get(base)
+        if found is not None:
+            var, k = found
+            key = (var.name, k)
+            if key not in self.bit_defines:
+                self.counter[0] += 1
+                define = f"slugs_bit{self.counter[0]}"
+                self.bit_defines[key] = define
+                values = [v for v in range(var.lo, var.hi + 1) if ((v - var.lo) >> k) & 1]
+                body = " | ".join(f"{var.name} = {v}" for v in values) or "false"
+                self.reader.defines.append(f"define {define} := {body}")
+            self.reads.add((var.name, primed))
+            result: ast.Expr = ast.Name(self.bit_defines[key])
+        else:
+            var_or_none = self.reader.vars.get(base)
+            if var_or_none is None or not var_or_none.is_bool:
+                raise self.fail(f"undeclared variable {base!r}", at)
+            self.reads.add((var_or_none.name, primed))
+            result = ast.Name(var_or_none.name)
+        return ast.Next(result) if primed else result
+
+
+def read_slugsin(text: str, filename: str = "<input>") -> str:
+    """Our DSL text for a ``.slugsin`` file; raises ``SlugsImportError``."""
+    reader = _Reader(text, filename)
+    reader.split_sections()
+    bits: dict[str, tuple[_Var, int]] = {}
+    for section, owner in (("INPUT", ast.Owner.ENV), ("OUTPUT", ast.Owner.SYS)):
+        for line in reader.sections[section]:
+            if " " in line.text:
+                raise reader.error("one variable per line", line.number, line.col,
+                                   len(line.text))
+            bit = parse_bit(line.text)
+            if bit is None:
+                reader.declare(line.text, _Var(reader.our_name(line.text, line), owner), line)
+                continue
+            base, k, bounds = bit
+            if k == 0:
+                assert bounds is not None
+                lo, hi = bounds
+                if lo > hi:
+                    raise reader.error(f"empty domain {lo}..{hi}", line.number, line.col,
+                                       len(line.text))
+                var = _Var(reader.our_name(base, line), owner, lo, hi, is_bool=False)
+                reader.declare(base, var, line)
+            else:
+                known = reader.vars.get(base)
+                if known is None or known.is_bool or known.owner is not owner:
+                    raise reader.error(f"bit {k} of {base!r} comes before its bit 0 "
+                                       f"('{base}@0.lo.hi')", line.number, line.col,
+                                       len(line.text))
+                var = known
+            if k in var.bits or (k > 0 and (var.hi - var.lo) >> k == 0):
+                raise reader.error(f"bit {k} of {base!r} is repeated or outside its domain",
+                                   line.number, line.col, len(line.text))
+            var.bits.add(k)
+            bits[line.text] = (var, k)
+    for var in reader.vars.values():
+        if not var.is_bool and var.bits != set(range(max(1, (var.hi - var.lo).bit_length()))):
+            raise SlugsImportError(f"the bits of {var.name!r} are incomplete",
+                                   filename=filename)
+    bit_defines: dict[tuple[str, int], str] = {}
+    counter = [0]
+    for section in SECTIONS[2:]:
+        for line in reader.sections[section]:
+            parser = _Prefix(reader, line, bits, bit_defines, counter)
+            formula = parser.parse()
+            reader.add_part(section, formula, line, parser.reads)
+    return reader.finish(_spec_name(filename))

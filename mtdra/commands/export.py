@@ -1,0 +1,87 @@
+"""``mtdra export``: write a spec in another tool's format, or the closed loop of a strategy.
+
+``mtdra export SPEC_OR_SCENARIO --format structuredslugs|slugsin|smv|tlsf [-o FILE]``;
+``mtdra export STRATEGY.json --format smv|promela [--spec SPEC] [-o FILE]`` (the spec is taken
+from the strategy's ``spec.text`` unless ``--spec`` is given). Exit 0 on success, 2 on bad input
+or a spec the format cannot express. The exporters live in the top-level package ``exporters``,
+imported here only when the command runs (``import mtdra`` never imports them).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+from mtdra.errors import InputError
+
+FORMATS = ("structuredslugs", "slugsin", "smv", "tlsf", "promela")
+
+
+def register(subparsers: Any) -> None:
+    parser = subparsers.add_parser(
+        "export", help="write a spec or a strategy's closed loop in another tool's format",
+        description="Export a spec (.gr1 or scenario .yaml) as structuredslugs, slugsin, smv "
+                    "or tlsf; or the closed loop of a strategy (.json) as smv or promela. "
+                    "Exit 0 on success, 2 on bad input.")
+    parser.add_argument("input", help="spec (.gr1), scenario (.yaml) or strategy (.json)")
+    parser.add_argument("--format", required=True, choices=FORMATS, help="target format")
+    parser.add_argument("--spec", metavar="SPEC",
+                        help="with a strategy: its spec, when the strategy does not hold it")
+    parser.add_argument("-o", "--output", metavar="FILE", help="write here instead of stdout")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from exporters.registry import spec_exporters, strategy_exporters
+
+    if Path(args.input).suffix.lower() == ".json":
+        text = _strategy_export(args, strategy_exporters())
+    else:
+        from mtdra.inputs import load_spec_or_scenario
+
+        exporters = spec_exporters()
+        if args.format not in exporters:
+            raise InputError(f"--format {args.format} is for strategies (.json), not specs",
+                             hint=f"choose one of {', '.join(exporters)}")
+        text = exporters[args.format](load_spec_or_scenario(args.input))
+    if args.output:
+        from mtdra.commands.generate import write_atomic
+
+        write_atomic(args.output, text)
+    else:
+        sys.stdout.write(text)
+    return 0
+
+
+def _strategy_export(args: argparse.Namespace, exporters: dict[str, Any]) -> str:
+    from mtdra.spec import load_spec, parse_spec, read_source
+    from verify.strategy_file import read_spec_source, read_strategy
+
+    if args.format not in exporters:
+        raise InputError(f"--format {args.format} is for specs, not strategies",
+                         hint=f"choose one of {', '.join(exporters)}")
+    try:
+        data = json.loads(read_source(args.input))
+    except json.JSONDecodeError as error:
+        raise InputError(f"not JSON: {error.msg} at line {error.lineno}, column "
+                         f"{error.colno}", filename=args.input) from None
+    try:
+        source = read_spec_source(data)
+    except InputError as error:
+        raise error.located(args.input, None) from None
+    if args.spec:
+        spec = load_spec(args.spec)
+    elif source.text:
+        spec = parse_spec(source.text, source.filename or f"<spec in {args.input}>")
+    else:
+        raise InputError("the strategy does not hold its spec's text", filename=args.input,
+                         hint="give the spec with --spec")
+    try:
+        strategy = read_strategy(data, spec)
+    except InputError as error:
+        raise error.located(args.input, None) from None
+    result: str = exporters[args.format](spec, strategy)
+    return result

@@ -1,0 +1,48 @@
+"""``mtdra plot RUN_DIR``: redraw the figures of a run saved by ``mtdra simulate``.
+
+Reads ``run.json`` and ``trajectory.csv`` (and ``strategy.json`` for Fig. 2 when present) and
+writes the figures into ``-o DIR`` (default: the run's folder). Exit 0, or 2 on bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+from mtdra.errors import InputError
+
+
+def register(subparsers: Any) -> None:
+    parser = subparsers.add_parser(
+        "plot", help="redraw the figures of a saved run",
+        description="Draw Fig. 1, Fig. 2 (with strategy.json), Fig. 3 and the GIF of a run "
+                    "saved by `mtdra simulate`.")
+    parser.add_argument("run_dir", metavar="RUN_DIR", help="folder written by mtdra simulate")
+    parser.add_argument("-o", "--output", metavar="DIR", help="where to write (default RUN_DIR)")
+    parser.add_argument("--frames-per-step", type=int, default=6, metavar="K")
+    parser.add_argument("--no-gif", action="store_true", help="skip the animation")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from mtdra.hybrid.run import load_run, scenario_from_dict
+    from mtdra.plot import render
+
+    saved = load_run(args.run_dir)
+    scenario = scenario_from_dict(saved.data["scenario"])
+    strategy_path = Path(args.run_dir) / "strategy.json"
+    strategy = None
+    if strategy_path.is_file():
+        try:
+            strategy = json.loads(strategy_path.read_text(encoding="utf-8"))
+        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
+            raise InputError(f"cannot read {strategy_path}: {error}") from None
+    out = Path(args.output) if args.output else Path(args.run_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    files = render(saved, strategy, scenario, out, gif=not args.no_gif,
+                   frames_per_step=args.frames_per_step)
+    sys.stdout.write("wrote: " + ", ".join(str(p) for p in files) + "\n")
+    return 0

@@ -1,0 +1,179 @@
+"""``mtdra simulate STRATEGY_OR_SCENARIO``: the closed loop in continuous space.
+
+Given ``strategy.json`` (with ``--scenario S.yaml`` for the grid), the strategy is verified
+first with the independent verifier; one that fails is refused (exit 1, with the verifier's
+counterexample). Given a scenario, it is synthesized on the fly; when it is unrealizable the
+defenders play the counterstrategy (``--defender counter`` or ``counter:FILE``) against an
+attacker that heads for its targets. The discrete run is turned into motion by the hybrid
+controller (mtdra.hybrid), checked by the independent run checker (verify.run_check), and
+written to the output folder: ``run.json``, ``trajectory.csv``, ``strategy.json`` (or
+``counterstrategy.json``), the figures and ``run.gif``.
+
+Exit codes: 0 the run was simulated and passed the run check, 1 the strategy failed
+verification or the run failed its check, 2 bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+from typing import Any
+
+from mtdra.errors import InputError
+
+EXIT_OK = 0
+EXIT_NEGATIVE = 1
+
+
+def register(subparsers: Any) -> None:
+    parser = subparsers.add_parser(
+        "simulate", help="drive both vehicles in continuous space with a verified strategy",
+        description="Verify a strategy (or synthesize one from a scenario), run it in closed "
+                    "loop against a defender, simulate the continuous motion, check the run "
+                    "independently and draw the figures. Exit 0 ok, 1 refused or failed check, "
+                    "2 bad input.")
+    parser.add_argument("input", metavar="STRATEGY_OR_SCENARIO",
+                        help="strategy.json (then --scenario is needed) or a scenario .yaml")
+    parser.add_argument("--scenario", metavar="S.yaml",
+                        help="the scenario the strategy was synthesized for")
+    parser.add_argument("--defender", default=None,
+                        help="sequence:P41,P31,... | random[:SEED] | greedy | camp | "
+                             "counter[:FILE] (default: greedy, or counter when unrealizable)")
+    parser.add_argument("--steps", type=int, default=100, metavar="N",
+                        help="stop after N discrete steps (default 100)")
+    parser.add_argument("-o", "--output", default="out/simulate", metavar="DIR",
+                        help="output folder (default out/simulate)")
+    parser.add_argument("--field", choices=["funnel", "constant", "target"], default="funnel",
+                        help="EXIT vertex field (default funnel)")
+    parser.add_argument("--theta", type=float, default=45.0, metavar="DEG",
+                        help="funnel angle in degrees (default 45)")
+    parser.add_argument("--dwell", type=float, default=None, metavar="T",
+                        help="HOLD dwell after each crossing (default: offsets shrink to 1/4)")
+    parser.add_argument("--unsynchronized", action="store_true",
+                        help="exit at full speed instead of crossing together at kτ + Tx")
+    parser.add_argument("--samples-per-step", type=int, default=24, metavar="K")
+    parser.add_argument("--frames-per-step", type=int, default=6, metavar="K",
+                        help="GIF frames per step (default 6)")
+    parser.add_argument("--no-gif", action="store_true", help="skip the animation")
+    parser.set_defaults(func=run)
+
+
+def _synthesize(scenario_path: str, out: Path) -> tuple[dict[str, Any] | None, Any]:
+    """(strategy data, None) when realizable (strategy.json written), else (None, solution)."""
+    from mtdra.gr1 import extract, solve
+    from mtdra.inputs import load_spec_or_scenario
+    from mtdra.scenario.model import load_scenario
+
+    scenario = load_scenario(scenario_path)
+    spec = load_spec_or_scenario(scenario_path)
+    solution = solve(spec, scenario.semantics, early_stop=False)
+    if not solution.realizable:
+        return None, solution
+    strategy = extract(solution)
+    strategy.write(out / "strategy.json")
+    return json.loads(strategy.to_json()), None
+
+
+def run(args: argparse.Namespace) -> int:
+    from mtdra.hybrid.automaton import ControllerOptions, FieldKind, sample, simulate_paths
+    from mtdra.hybrid.closed_loop import run_counter, run_strategy
+    from mtdra.hybrid.defenders import CounterDefender, parse_defender
+    from mtdra.hybrid.geometry import Grid
+    from mtdra.hybrid.run import dump_json, load_run, run_dict, samples_csv
+    from mtdra.inputs import is_scenario
+    from mtdra.plot import render
+    from mtdra.scenario.model import cell_label, load_scenario
+    from mtdra.strategy import write_text_atomic
+    from verify.cli import verify_file
+    from verify.run_check import check_run_dir
+
+    if args.steps < 1:
+        raise InputError("--steps must be at least 1")
+    if not (0 < args.theta < 90):
+        raise InputError("--theta must lie strictly between 0 and 90 degrees")
+    out = Path(args.output)
+    out.mkdir(parents=True, exist_ok=True)
+    say = sys.stdout.write
+    strategy: dict[str, Any] | None
+    if is_scenario(args.input):
+        if args.scenario is not None:
+            raise InputError("give the scenario once: as the input or with --scenario")
+        scenario = load_scenario(args.input)
+        strategy, solution = _synthesize(args.input, out)
+        source = {"kind": "scenario", "file": args.input}
+    else:
+        if args.scenario is None:
+            raise InputError(f"{args.input}: a strategy needs --scenario S.yaml for its grid")
+        scenario = load_scenario(args.scenario)
+        solution = None
+        try:
+            text = Path(args.input).read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as error:
+            raise InputError(f"cannot read {args.input}: {error}") from None
+        strategy = json.loads(text)
+        write_text_atomic(out / "strategy.json", text)
+        source = {"kind": "strategy", "file": args.input, "scenario": args.scenario}
+    if strategy is not None:
+        result = verify_file(out / "strategy.json")
+        if not result.ok:
+            say(f"refused: the strategy fails verification\n{result.report()}\n")
+            return EXIT_NEGATIVE
+        say(result.report() + "\n")
+        source["verified"] = result.report()
+        defender_text = args.defender or "greedy"
+        defender = parse_defender(defender_text, scenario)
+        if isinstance(defender, CounterDefender):
+            raise InputError("--defender counter: the strategy is winning; a counterstrategy "
+                             "exists only for an unrealizable scenario")
+        discrete = run_strategy(strategy, scenario, defender, args.steps)
+        description = defender.description
+    else:
+        defender_text = args.defender or "counter"
+        if defender_text == "counter":
+            from mtdra.gr1 import counterstrategy
+
+            counter_text = counterstrategy(solution).to_json()
+            write_text_atomic(out / "counterstrategy.json", counter_text)
+            counter = CounterDefender.from_data("counterstrategy.json", json.loads(counter_text))
+        else:
+            chosen = parse_defender(defender_text, scenario)
+            if not isinstance(chosen, CounterDefender):
+                raise InputError(f"{args.input} is unrealizable: there is no strategy to drive "
+                                 "the attacker; use --defender counter or counter:FILE")
+            counter = chosen
+        say("unrealizable: the defenders play the counterstrategy; the attacker heads for "
+            "its targets without a strategy\n")
+        source["verified"] = "unrealizable (counterstrategy)"
+        discrete = run_counter(counter, scenario, args.steps)
+        description = counter.description
+    grid = Grid(scenario.rows, scenario.cols, scenario.cell_width, scenario.cell_height,
+                scenario.obstacles)
+    options = ControllerOptions(FieldKind(args.field), math.radians(args.theta),
+                                not args.unsynchronized, args.dwell)
+    names = ["a"] + [f"d{k}" for k in range(1, len(scenario.defenders) + 1)]
+    paths = [(name, discrete.path(k), scenario.vmax) for k, name in enumerate(names)]
+    hybrid = simulate_paths(grid, paths, options)
+    samples = sample(hybrid, args.samples_per_step)
+    write_text_atomic(out / "trajectory.csv", samples_csv(samples))
+    write_text_atomic(out / "run.json",
+                      dump_json(run_dict(scenario, discrete, hybrid, samples, source,
+                                         description)))
+    check = check_run_dir(out)
+    saved = load_run(out)
+    files = render(saved, strategy, scenario, out, gif=not args.no_gif,
+                   frames_per_step=args.frames_per_step)
+    say(f"defender: {description}\n")
+    say(f"outcome: {discrete.outcome} ({discrete.reason})\n")
+    for k, name in enumerate(names):
+        role = "attacker" if k == 0 else f"defender {name}"
+        say(f"{role}: {' '.join(cell_label(c) for c in discrete.path(k))}\n")
+    say(f"schedule: exit time {hybrid.schedule.exit_time:.4g}, dwell "
+        f"{hybrid.schedule.dwell:.4g}, period {hybrid.schedule.period:.4g}"
+        f"{'' if options.synchronized else ' (unsynchronized)'}\n")
+    say(check.report() + "\n")
+    say("wrote: " + ", ".join(str(p) for p in
+                              [out / "run.json", out / "trajectory.csv", *files]) + "\n")
+    return EXIT_OK if check.ok else EXIT_NEGATIVE

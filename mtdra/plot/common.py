@@ -1,0 +1,83 @@
+"""Shared drawing: the grid with its labels, targets, starts and obstacles; deterministic PNGs.
+
+Figures are drawn on ``matplotlib.figure.Figure`` objects with an Agg canvas (no pyplot, no
+global backend). PNGs are written at a fixed dpi with the ``Software`` metadata removed, so the
+same input gives byte-identical files. Axes: x along the columns, y along the rows, inverted so
+that row 1 is at the top.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from matplotlib.axes import Axes
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.patches import Rectangle
+
+from mtdra.scenario.model import Cell, cell_label
+
+DPI = 100
+ATTACKER = "#1f5fbf"
+DEFENDER = "#c8281e"
+TARGET = "#f2c744"
+OBSTACLE = "#404040"
+
+
+def new_figure(scenario: Mapping[str, Any], scale: float = 1.0) -> tuple[Figure, Axes]:
+    """A figure sized to the grid, with its axes set to the grid's extent."""
+    width = scenario["cols"] * scenario["cell_width"]
+    height = scenario["rows"] * scenario["cell_height"]
+    size = 8.0 * scale
+    ratio = height / width
+    fig = Figure(figsize=(size, max(size * ratio, 2.0) + 0.6))
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot(1, 1, 1)
+    ax.set_xlim(0, width)
+    ax.set_ylim(height, 0)
+    ax.set_aspect("equal")
+    ax.set_xticks([])
+    ax.set_yticks([])
+    return fig, ax
+
+
+def cell_centre(scenario: Mapping[str, Any], cell: Cell) -> tuple[float, float]:
+    w, h = scenario["cell_width"], scenario["cell_height"]
+    return ((cell[1] - 0.5) * w, (cell[0] - 0.5) * h)
+
+
+def draw_grid(ax: Axes, scenario: Mapping[str, Any], *, labels: bool = True,
+              starts: bool = True, alpha: float = 1.0) -> None:
+    """Cells with their labels, targets (T1..), obstacles, and the vehicles' starts."""
+    w, h = scenario["cell_width"], scenario["cell_height"]
+    targets = [tuple(c) for c in scenario["targets"]]
+    obstacles = {(int(c[0]), int(c[1])) for c in scenario["obstacles"]}
+    for i in range(1, scenario["rows"] + 1):
+        for j in range(1, scenario["cols"] + 1):
+            cell = (i, j)
+            face = OBSTACLE if cell in obstacles else (TARGET if cell in targets else "white")
+            ax.add_patch(Rectangle(((j - 1) * w, (i - 1) * h), w, h, facecolor=face,
+                                   edgecolor="#888888", linewidth=0.8, alpha=alpha, zorder=0))
+            if labels and cell not in obstacles:
+                ax.text((j - 1) * w + 0.06 * w, (i - 1) * h + 0.08 * h, cell_label(cell),
+                        fontsize=7, color="#555555", ha="left", va="top", zorder=1)
+    for k, cell in enumerate(targets, start=1):
+        x, y = cell_centre(scenario, (int(cell[0]), int(cell[1])))
+        ax.text(x + 0.3 * w, y + 0.32 * h, f"T{k}", fontsize=9, weight="bold", ha="center",
+                va="center", color="#6b4e00", zorder=2)
+    if starts:
+        ax_, ay_ = cell_centre(scenario, (scenario["attacker"][0], scenario["attacker"][1]))
+        ax.plot([ax_], [ay_], marker="o", markersize=11, color=ATTACKER, zorder=3,
+                linestyle="none", label="attacker start")
+        for d in scenario["defenders"]:
+            dx, dy = cell_centre(scenario, (d[0], d[1]))
+            ax.plot([dx], [dy], marker="s", markersize=10, color=DEFENDER, zorder=3,
+                    linestyle="none", label="defender start")
+
+
+def save_png(fig: Figure, path: Path, dpi: int = DPI) -> Path:
+    """Write ``fig`` as a PNG with stable bytes (fixed dpi, no Software metadata)."""
+    fig.savefig(path, dpi=dpi, format="png", metadata={"Software": None})
+    return path
