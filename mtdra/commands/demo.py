@@ -1,8 +1,11 @@
 """``mtdra demo``: the paper's Example 1 through every stage of the pipeline that exists.
 
 Stages, each writing its artefacts into the output folder: generate the spec from the scenario
-(integer encoding), check it, synthesize a strategy, verify it independently; then the variant
-where the defender may stay, which is unrealizable, with its counterstrategy. The command ends
+(integer encoding), check it, synthesize a strategy, verify it independently, export it (Slugs
+formats, SMV, TLSF; the closed loop as SMV and Promela), simulate it in continuous space against
+both Fig. 3 defender sequences and a random defender, with figures and an animation; then the
+variant where the defender may stay, which is unrealizable: its counterstrategy, and the
+defender's winning play simulated and drawn. The command ends
 with a summary listing every artefact. Each stage runs the same code path as the subcommand of
 that name.
 """
@@ -20,6 +23,12 @@ from typing import Any
 from mtdra.errors import InputError
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+# The paper's Fig. 3 defender sequences (shared paper-notes).
+FIG3_DEFENDERS = {
+    "a": ("P41", "P31", "P21", "P22", "P32", "P33", "P34", "P44", "P45", "P46", "P47"),
+    "b": ("P41", "P31", "P21", "P22", "P23", "P24", "P25", "P35", "P36", "P46", "P47"),
+}
 
 
 def register(subparsers: Any) -> None:
@@ -57,8 +66,9 @@ def run(args: argparse.Namespace) -> int:
         code = _call(argv, log)
         verdict = "ok" if code == expect else f"FAILED (exit {code}, expected {expect})"
         sys.stdout.write(f"[{title}] {verdict}: {' '.join(a for a in argv)}\n")
-        if code != expect:
-            failures.append(title)
+        missing = [f for f in files if not f.exists()]
+        if code != expect or missing:
+            failures.append(title + "".join(f" (missing {f})" for f in missing))
         artefacts.extend((title, f) for f in (*files, log) if f.exists())
 
     for source in scenarios.values():
@@ -74,6 +84,31 @@ def run(args: argparse.Namespace) -> int:
     stage("synth", ["synth", str(spec), "-o", str(strategy)], out / "synth.txt", 0, strategy)
     stage("verify", ["verify", str(strategy)], out / "verify.txt", 0)
 
+    for fmt, suffix in (("structuredslugs", "structuredslugs"), ("slugsin", "slugsin"),
+                        ("smv", "smv"), ("tlsf", "tlsf")):
+        target = out / f"paper_example1.{suffix}"
+        stage(f"export {fmt}", ["export", str(spec), "--format", fmt, "-o", str(target)],
+              out / f"export_{fmt}.log", 0, target)
+    for fmt, suffix in (("smv", "smv"), ("promela", "pml")):
+        target = out / f"closed_loop.{suffix}"
+        stage(f"export strategy {fmt}",
+              ["export", str(strategy), "--format", fmt, "-o", str(target)],
+              out / f"export_strategy_{fmt}.log", 0, target)
+    runs = {
+        "fig3a": "sequence:" + ",".join(FIG3_DEFENDERS["a"]),
+        "fig3b": "sequence:" + ",".join(FIG3_DEFENDERS["b"]),
+        "random": "random:1",
+    }
+    for name, defender in runs.items():
+        folder = out / f"simulate_{name}"
+        stage(f"simulate {name}",
+              ["simulate", str(strategy), "--scenario", str(out / "paper_example1.yaml"),
+               "--defender", defender, "-o", str(folder)],
+              out / f"simulate_{name}.txt", 0,
+              *(folder / f for f in ("run.json", "trajectory.csv", "fig1_grid.png",
+                                     "fig2_automaton.png", "strategy.dot",
+                                     "fig3_trajectories.png", "run.gif")))
+
     stays = out / "defender_may_stay.gr1"
     counter = out / "counterstrategy.json"
     stage("generate (defender may stay)",
@@ -82,6 +117,13 @@ def run(args: argparse.Namespace) -> int:
     stage("synth (defender may stay)",
           ["synth", str(stays), "--counterstrategy", str(counter)],
           out / "synth_defender_may_stay.txt", 1, counter)
+
+    folder = out / "simulate_defender_may_stay"
+    stage("simulate (defender may stay)",
+          ["simulate", str(out / "defender_may_stay.yaml"), "-o", str(folder)],
+          out / "simulate_defender_may_stay.txt", 0,
+          *(folder / f for f in ("counterstrategy.json", "run.json", "trajectory.csv",
+                                 "fig1_grid.png", "fig3_trajectories.png", "run.gif")))
 
     sys.stdout.write("\nsummary: every artefact of this run\n")
     for title, path in artefacts:
