@@ -374,3 +374,10 @@ def test_reproduction_reports_the_fig3_findings() -> None:
     fig3b = text.split("### Fig. 3 (b)")[1].split("## Realizability")[0]
     assert "| mealy, no optimal rules | diverges at step 7 |" in fig3b
     assert "| no | same_cell | alpha = 1, beta = 5 | mealy | unrealizable |" in text
+
+
+def test_reproduction_reports_the_literal_formulas() -> None:
+    text = render().split("## The formulas as printed")[1]
+    assert "against its own (printed) formulas: verified" in text
+    assert "against the scenario's objective (targets in order, never captured): violated" in text
+    assert "the defender has no legal move from it" in text

@@ -169,14 +169,17 @@ def _read(data: object) -> _Strategy:
     if semantics_text not in {s.value for s in Semantics}:
         raise InputError(f"semantics: expected mealy or moore, got {json.dumps(semantics_text)}")
     variables: list[_Variable] = []
+    auxiliary: set[str] = set()
     for k, entry in enumerate(_array(top.get("variables"), "variables")):
         item = _object(entry, f"variables[{k}]")
         name, owner = item.get("name"), item.get("owner")
         if not isinstance(name, str) or owner not in ("env", "sys"):
             raise InputError(f"variables[{k}]: expected a name and owner env or sys")
         if item.get("auxiliary") is True:
-            raise InputError(f"variables[{k}]: auxiliary variable {name!r} is not part of the "
-                             "scenario's encoding")
+            # Memory the spec checker added (a rewritten nested reachability): not part of the
+            # scenario's encoding, and not needed to read positions and phase.
+            auxiliary.add(name)
+            continue
         is_bool = item.get("type") == "bool"
         lo, hi = (0, 1) if is_bool else (item.get("lo"), item.get("hi"))
         if type(lo) is not int or type(hi) is not int:
@@ -187,7 +190,9 @@ def _read(data: object) -> _Strategy:
     for k, entry in enumerate(_array(top.get("states"), "states")):
         item = _object(entry, f"states[{k}]")
         state_id = item.get("id")
-        given = _object(item.get("values"), f"states[{k}].values")
+        given = {key: value for key, value in
+                 _object(item.get("values"), f"states[{k}].values").items()
+                 if key not in auxiliary}
         if type(state_id) is not int or sorted(given) != sorted(names):
             raise InputError(f"states[{k}]: expected an integer id and a value for every variable")
         values[state_id] = {n: _value(given[n], f"states[{k}].values.{n}") for n in names}

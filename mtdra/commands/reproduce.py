@@ -437,5 +437,54 @@ def section_options() -> str:
     return "\n".join(lines)
 
 
+def section_literal() -> str:
+    """What the independent verifier says of a strategy for the formulas as printed."""
+    import json
+
+    from mtdra.gr1 import synthesize
+    from mtdra.scenario.generate import generate_literal
+    from mtdra.spec import parse_spec
+    from verify.objective import check_objective
+    from verify.strategy_check import check_strategy
+
+    scenario = example1()
+    text = generate_literal(scenario)
+    spec = parse_spec(text, "<literal>")
+    lines = ["## The formulas as printed", "",
+             "`mtdra generate --literal` writes Eqs. 9-17 exactly as printed (the defects are "
+             "listed in its header). What our solver and the independent verifier say:", ""]
+    strategy = synthesize(spec)
+    if strategy is None:
+        lines += ["- the printed specification is unrealizable", ""]
+        return "\n".join(lines)
+    data = json.loads(strategy.to_json())
+    own = check_strategy(data, spec)
+    objective = check_objective(data, scenario)
+    sources = {t["from"] for t in data["transitions"]}
+    stuck = [st for st in data["states"] if st["id"] not in sources]
+    lines += [f"- realizable (Mealy): a strategy of {len(data['states'])} states and "
+              f"{len(data['transitions'])} transitions;",
+              f"- against its own (printed) formulas: "
+              f"{'verified' if own.ok else 'violated'};",
+              f"- against the scenario's objective (targets in order, never captured): "
+              f"{'met' if objective.ok else 'violated'}"
+              + ("" if objective.ok or objective.violation is None
+                 else f" ({objective.violation.message})") + ";"]
+    for st in stuck:
+        on = sorted(k for k, v in st["values"].items() if v is True
+                    and not k.startswith(("a[", "d[")))
+        cells = [k for k, v in st["values"].items() if v is True and k.startswith(("a[", "d["))]
+        lines.append(f"- state {st['id']}: {', '.join(cells)}, flags true: "
+                     f"{', '.join(on) or 'none'}; the defender has no legal move from it "
+                     "(the strategy lists none)")
+    lines += ["",
+              "With no frame conditions the attacker may raise Accomplished at once; then "
+              "Eq. 13 (stay once the game is over) and Eq. 15 (move to a neighbour) leave the "
+              "defender no legal move, and under GR(1) an environment without a legal move "
+              "loses. The printed specification is realizable for this vacuous reason, without "
+              "a single target visited.", ""]
+    return "\n".join(lines)
+
+
 SECTIONS: list[Callable[[], str]] = [section_example2, section_remark1, section_fig3,
-                                     section_options]
+                                     section_options, section_literal]
