@@ -18,7 +18,9 @@ def test_demo_runs_end_to_end(tmp_path: Path) -> None:
               if line.startswith("  ")]
     assert len(listed) > 40
     for path in listed:
-        assert path.is_file() and path.stat().st_size > 0, path
+        assert path.is_file(), path
+        # A command's log may be empty (generate -o prints nothing); every artefact is not.
+        assert path.suffix == ".log" or path.stat().st_size > 0, path
     names = {p.name for p in listed}
     for expected in ("strategy.json", "counterstrategy.json", "paper_example1.slugsin",
                      "paper_example1.structuredslugs", "closed_loop.smv", "closed_loop.pml",
