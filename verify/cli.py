@@ -5,6 +5,10 @@ The spec is the one embedded in the strategy file (``spec.text``) unless ``--spe
 file. The strategy is checked against every environment (see ``verify.strategy_check``). With
 ``--scenario`` the strategy is also checked against the scenario's game itself, against every
 defender its rules allow (``verify.objective``); both checks must pass.
+
+A strategy written by Slugs (``slugs --explicitStrategy --jsonOutput``) is recognised and
+read as one of ours (``verify.slugs_strategy``); it holds no spec, so ``--spec`` is needed,
+and ``--init`` says which initial-state rule Slugs was run with.
 Exit codes: 0 verified, 1 violated (a counterexample is printed), 2 bad input (the error is
 printed as ``file: error: ...``, without a traceback).
 """
@@ -14,13 +18,15 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import TypeVar
 
 from mtdra.errors import InputError, MtdraError, Span
-from mtdra.spec.gr1spec import GR1Spec
+from mtdra.spec.gr1spec import GR1Spec, InitMode
 from verify.objective import ObjectiveResult, check_objective
 from verify.report import CheckResult
+from verify.slugs_strategy import from_slugs, is_slugs_strategy
 from verify.strategy_check import check_strategy
 from verify.strategy_file import read_spec_source
 
@@ -41,11 +47,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="also check the scenario's objective (YAML): never captured, targets in order",
     )
     parser.add_argument("--json", action="store_true", help="print the verdict as JSON")
+    parser.add_argument(
+        "--init", choices=[m.value for m in InitMode], default=InitMode.FORALL_EXISTS.value,
+        help="for a Slugs strategy: the initial-state rule it was made under (default: "
+             "forall-exists, Slugs' default; forall-forall for --sysInitRoboticsSemantics)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
     """Check one strategy and print the verdict; MtdraError on bad input."""
-    result = verify_file(Path(args.strategy), None if args.spec is None else Path(args.spec))
+    strategy_path = Path(args.strategy)
+    spec_path = None if args.spec is None else Path(args.spec)
+    data, spec = load_strategy(strategy_path, spec_path, InitMode(args.init))
+    where = str(strategy_path)
+    result = _located(lambda: check_strategy(data, spec), where)
     scenario_path = getattr(args, "scenario", None)
     if scenario_path is None:
         if args.json:
@@ -53,7 +68,10 @@ def run(args: argparse.Namespace) -> int:
         else:
             sys.stdout.write(result.report() + "\n")
         return EXIT_VERIFIED if result.ok else EXIT_VIOLATED
-    objective = verify_objective_file(Path(args.strategy), Path(scenario_path))
+    from mtdra.scenario.model import load_scenario
+
+    scenario = load_scenario(Path(scenario_path))
+    objective = _located(lambda: check_objective(data, scenario), where)
     ok = result.ok and objective.ok
     if args.json:
         both = {"verdict": "verified" if ok else "violated", "spec": result.to_json(),
@@ -64,24 +82,26 @@ def run(args: argparse.Namespace) -> int:
     return EXIT_VERIFIED if ok else EXIT_VIOLATED
 
 
-def verify_objective_file(strategy_path: Path, scenario_path: Path) -> ObjectiveResult:
-    """Load a strategy file and a scenario and check the scenario's objective."""
-    from mtdra.scenario.model import load_scenario
+_Result = TypeVar("_Result")
 
-    scenario = load_scenario(scenario_path)
-    where = str(strategy_path)
+
+def _located(check: Callable[[], _Result], where: str) -> _Result:
+    """Run a check; an InputError it raises names the strategy file."""
     try:
-        data = json.loads(strategy_path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
-        raise InputError(f"cannot read {where}: {error}") from None
-    try:
-        return check_objective(data, scenario)
+        return check()
     except InputError as error:
         raise error.located(where, None) from None
 
 
-def verify_file(strategy_path: Path, spec_path: Path | None = None) -> CheckResult:
-    """Load a strategy file and its spec (embedded, or ``spec_path``) and check it."""
+def load_strategy(
+    strategy_path: Path, spec_path: Path | None = None,
+    slugs_init: InitMode = InitMode.FORALL_EXISTS,
+) -> tuple[object, GR1Spec]:
+    """The parsed strategy file and the spec to check it against (embedded, or ``spec_path``).
+
+    A Slugs explicit strategy (``--explicitStrategy --jsonOutput``) is read as one of ours
+    (``verify.slugs_strategy``); it holds no spec, so ``spec_path`` must be given.
+    """
     where = str(strategy_path)
     try:
         text = strategy_path.read_text(encoding="utf-8")
@@ -94,11 +114,41 @@ def verify_file(strategy_path: Path, spec_path: Path | None = None) -> CheckResu
         raise InputError(
             f"not valid JSON: {error.msg}", span, filename=where, source=text
         ) from None
+    if is_slugs_strategy(data):
+        if spec_path is None:
+            raise InputError("a Slugs strategy holds no spec; pass --spec SPEC").located(
+                where, None)
+        spec, spec_text = _read_spec_file(spec_path)
+        data = _located(
+            lambda: from_slugs(data, spec, spec_text, str(spec_path), slugs_init), where)
+        return data, spec
+    spec = _located(lambda: _load_spec(data, spec_path, where), where)
+    return data, spec
+
+
+def verify_objective_file(strategy_path: Path, scenario_path: Path) -> ObjectiveResult:
+    """Load a strategy file and a scenario and check the scenario's objective."""
+    from mtdra.scenario.model import load_scenario
+
+    scenario = load_scenario(scenario_path)
+    data, _ = load_strategy(strategy_path)
+    return _located(lambda: check_objective(data, scenario), str(strategy_path))
+
+
+def verify_file(strategy_path: Path, spec_path: Path | None = None) -> CheckResult:
+    """Load a strategy file and its spec (embedded, or ``spec_path``) and check it."""
+    data, spec = load_strategy(strategy_path, spec_path)
+    return _located(lambda: check_strategy(data, spec), str(strategy_path))
+
+
+def _read_spec_file(path: Path) -> tuple[GR1Spec, str]:
+    from mtdra.spec import parse_spec
+
     try:
-        spec = _load_spec(data, spec_path, where)
-        return check_strategy(data, spec)
-    except InputError as error:
-        raise error.located(where, None) from None
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as error:
+        raise InputError(f"cannot read {path}: {error}") from None
+    return parse_spec(text, str(path)), text
 
 
 def _load_spec(data: object, spec_path: Path | None, where: str) -> GR1Spec:

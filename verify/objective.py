@@ -38,7 +38,7 @@ from verify.scenario_game import (
     next_phase,
     over,
 )
-from verify.strategy_file import read_spec_source
+from verify.strategy_file import json_array, json_object, read_spec_source
 
 Value = bool | int
 
@@ -164,14 +164,14 @@ class _Strategy:
 
 def _read(data: object) -> _Strategy:
     read_spec_source(data)  # the header: format and version
-    top = _object(data, "")
+    top = json_object(data, "")
     semantics_text = top.get("semantics")
     if semantics_text not in {s.value for s in Semantics}:
         raise InputError(f"semantics: expected mealy or moore, got {json.dumps(semantics_text)}")
     variables: list[_Variable] = []
     auxiliary: set[str] = set()
-    for k, entry in enumerate(_array(top.get("variables"), "variables")):
-        item = _object(entry, f"variables[{k}]")
+    for k, entry in enumerate(json_array(top.get("variables"), "variables")):
+        item = json_object(entry, f"variables[{k}]")
         name, owner = item.get("name"), item.get("owner")
         if not isinstance(name, str) or owner not in ("env", "sys"):
             raise InputError(f"variables[{k}]: expected a name and owner env or sys")
@@ -187,26 +187,26 @@ def _read(data: object) -> _Strategy:
         variables.append(_Variable(name, owner, lo, hi, is_bool))
     names = [v.name for v in variables]
     values: dict[int, dict[str, Value]] = {}
-    for k, entry in enumerate(_array(top.get("states"), "states")):
-        item = _object(entry, f"states[{k}]")
+    for k, entry in enumerate(json_array(top.get("states"), "states")):
+        item = json_object(entry, f"states[{k}]")
         state_id = item.get("id")
         given = {key: value for key, value in
-                 _object(item.get("values"), f"states[{k}].values").items()
+                 json_object(item.get("values"), f"states[{k}].values").items()
                  if key not in auxiliary}
         if type(state_id) is not int or sorted(given) != sorted(names):
             raise InputError(f"states[{k}]: expected an integer id and a value for every variable")
         values[state_id] = {n: _value(given[n], f"states[{k}].values.{n}") for n in names}
     initial: list[int] = []
-    for k, state_id in enumerate(_array(top.get("initial"), "initial")):
+    for k, state_id in enumerate(json_array(top.get("initial"), "initial")):
         if type(state_id) is not int or state_id not in values:
             raise InputError(f"initial[{k}]: no state with id {json.dumps(state_id)}")
         initial.append(state_id)
     env = [v.name for v in variables if v.owner == "env"]
     transitions: dict[tuple[int, tuple[Value, ...]], int] = {}
-    for k, entry in enumerate(_array(top.get("transitions"), "transitions")):
-        item = _object(entry, f"transitions[{k}]")
+    for k, entry in enumerate(json_array(top.get("transitions"), "transitions")):
+        item = json_object(entry, f"transitions[{k}]")
         source, target = item.get("from"), item.get("to")
-        inputs = _object(item.get("inputs"), f"transitions[{k}].inputs")
+        inputs = json_object(item.get("inputs"), f"transitions[{k}].inputs")
         if source not in values or target not in values or sorted(inputs) != sorted(env):
             raise InputError(f"transitions[{k}]: expected known state ids and a value for every "
                              "environment variable")
@@ -215,18 +215,6 @@ def _read(data: object) -> _Strategy:
         transitions[key] = target
     return _Strategy(Semantics(semantics_text), tuple(variables),
                      tuple(initial), values, transitions)
-
-
-def _object(data: object, path: str) -> dict[str, object]:
-    if not isinstance(data, dict):
-        raise InputError(f"{path or '<top>'}: expected a JSON object")
-    return data
-
-
-def _array(data: object, path: str) -> list[object]:
-    if not isinstance(data, list):
-        raise InputError(f"{path}: expected a JSON array")
-    return data
 
 
 def _value(data: object, path: str) -> Value:

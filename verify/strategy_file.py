@@ -68,34 +68,34 @@ class StrategyFile:
 
 def read_spec_source(data: object) -> SpecSource:
     """Check the header (format, version) and return the ``spec`` block."""
-    top = _object(data, "")
+    top = json_object(data, "")
     if top.get("format") != FORMAT:
-        raise InputError(f"format: expected {FORMAT!r}, got {_show(top.get('format'))}")
+        raise InputError(f"format: expected {FORMAT!r}, got {show_json(top.get('format'))}")
     version = top.get("version")
     if type(version) is not int or version != VERSION:
-        raise InputError(f"version: expected {VERSION}, got {_show(version)}")
-    block = _object(_field(top, "spec", ""), "spec")
+        raise InputError(f"version: expected {VERSION}, got {show_json(version)}")
+    block = json_object(_field(top, "spec", ""), "spec")
     name = _optional_string(block, "name", "spec")
     filename = _optional_string(block, "filename", "spec")
     text = _field(block, "text", "spec")
     if not isinstance(text, str):
-        raise InputError(f"spec.text: expected a string, got {_show(text)}")
+        raise InputError(f"spec.text: expected a string, got {show_json(text)}")
     return SpecSource(name, filename, text)
 
 
 def read_strategy(data: object, spec: GR1Spec) -> StrategyFile:
     """Check ``data`` (parsed JSON) against the format and ``spec``; InputError if it fails."""
     source = read_spec_source(data)
-    top = _object(data, "")
+    top = json_object(data, "")
     semantics = _enum(Semantics, _field(top, "semantics", ""), "semantics")
     init = _enum(InitMode, _field(top, "init", ""), "init")
-    _check_variables(_list(_field(top, "variables", ""), "variables"), spec)
-    _check_goals(_list(_field(top, "goals", ""), "goals"), spec)
+    _check_variables(json_array(_field(top, "variables", ""), "variables"), spec)
+    _check_goals(json_array(_field(top, "goals", ""), "goals"), spec)
     goal_count = max(1, len(spec.parts_of(Side.GUARANTEE, Kind.LIVENESS)))
-    states = _read_states(_list(_field(top, "states", ""), "states"), spec, goal_count)
-    initial = _read_initial(_list(_field(top, "initial", ""), "initial"), states)
+    states = _read_states(json_array(_field(top, "states", ""), "states"), spec, goal_count)
+    initial = _read_initial(json_array(_field(top, "initial", ""), "initial"), states)
     transitions = _read_transitions(
-        _list(_field(top, "transitions", ""), "transitions"), spec, states
+        json_array(_field(top, "transitions", ""), "transitions"), spec, states
     )
     return StrategyFile(source, semantics, init, initial, states, transitions)
 
@@ -107,7 +107,7 @@ def _check_variables(entries: Sequence[object], spec: GR1Spec) -> None:
         )
     for k, (entry, variable) in enumerate(zip(entries, spec.variables, strict=True)):
         path = f"variables[{k}]"
-        item = _object(entry, path)
+        item = json_object(entry, path)
         expected: dict[str, object] = {
             "name": variable.name,
             "owner": variable.owner.value,
@@ -121,7 +121,7 @@ def _check_variables(entries: Sequence[object], spec: GR1Spec) -> None:
             got = _field(item, key, path)
             if got != want or type(got) is not type(want):
                 raise InputError(
-                    f"{path}.{key}: {_show(got)}, but the spec has {_show(want)} "
+                    f"{path}.{key}: {show_json(got)}, but the spec has {show_json(want)} "
                     f"(variable '{variable.name}')"
                 )
 
@@ -134,13 +134,14 @@ def _check_goals(entries: Sequence[object], spec: GR1Spec) -> None:
         )
     for k, (entry, part) in enumerate(zip(entries, goals, strict=True)):
         path = f"goals[{k}]"
-        item = _object(entry, path)
+        item = json_object(entry, path)
         index = _field(item, "index", path)
         if type(index) is not int or index != k:
-            raise InputError(f"{path}.index: expected {k}, got {_show(index)}")
+            raise InputError(f"{path}.index: expected {k}, got {show_json(index)}")
         name = _optional_string(item, "name", path)
         if name != part.name:
-            raise InputError(f"{path}.name: {_show(name)}, but the spec has {_show(part.name)}")
+            raise InputError(
+                f"{path}.name: {show_json(name)}, but the spec has {show_json(part.name)}")
 
 
 def _read_states(
@@ -149,17 +150,17 @@ def _read_states(
     states: dict[int, StrategyState] = {}
     for k, entry in enumerate(entries):
         path = f"states[{k}]"
-        item = _object(entry, path)
+        item = json_object(entry, path)
         state_id = _field(item, "id", path)
         if type(state_id) is not int:
-            raise InputError(f"{path}.id: expected an integer, got {_show(state_id)}")
+            raise InputError(f"{path}.id: expected an integer, got {show_json(state_id)}")
         if state_id in states:
             raise InputError(f"{path}.id: {state_id} is the id of an earlier state too")
         values = _read_values(_field(item, "values", path), spec.variables, f"{path}.values")
         memory = _field(item, "memory", path)
         if type(memory) is not int or not 0 <= memory < goal_count:
             raise InputError(
-                f"{path}.memory: expected a goal index 0..{goal_count - 1}, got {_show(memory)}"
+                f"{path}.memory: expected a goal index 0..{goal_count - 1}, got {show_json(memory)}"
             )
         states[state_id] = StrategyState(state_id, values, memory)
     return states
@@ -184,7 +185,7 @@ def _read_transitions(
     result: dict[tuple[int, tuple[Value, ...]], StrategyTransition] = {}
     for k, entry in enumerate(entries):
         path = f"transitions[{k}]"
-        item = _object(entry, path)
+        item = json_object(entry, path)
         source = _state_id(_field(item, "from", path), states, f"{path}.from")
         inputs = _read_values(_field(item, "inputs", path), env_vars, f"{path}.inputs")
         target = _state_id(_field(item, "to", path), states, f"{path}.to")
@@ -206,7 +207,7 @@ def _read_transitions(
 
 
 def _read_values(data: object, variables: Sequence[Variable], path: str) -> dict[str, Value]:
-    item = _object(data, path)
+    item = json_object(data, path)
     known = {v.name for v in variables}
     for name in item:
         if name not in known:
@@ -219,9 +220,9 @@ def _read_values(data: object, variables: Sequence[Variable], path: str) -> dict
         value = item[variable.name]
         if not in_domain(variable, value):
             if variable.is_bool:
-                raise InputError(f"{where}: expected true or false, got {_show(value)}")
+                raise InputError(f"{where}: expected true or false, got {show_json(value)}")
             if type(value) is not int:
-                raise InputError(f"{where}: expected an integer, got {_show(value)}")
+                raise InputError(f"{where}: expected an integer, got {show_json(value)}")
             raise InputError(f"{where}: {value} outside {variable.lo}..{variable.hi}")
         assert type(value) is bool or type(value) is int
         values[variable.name] = value
@@ -230,7 +231,7 @@ def _read_values(data: object, variables: Sequence[Variable], path: str) -> dict
 
 def _state_id(data: object, states: Mapping[int, StrategyState], path: str) -> int:
     if type(data) is not int:
-        raise InputError(f"{path}: expected a state id, got {_show(data)}")
+        raise InputError(f"{path}: expected a state id, got {show_json(data)}")
     if data not in states:
         raise InputError(f"{path}: no state with id {data}")
     return data
@@ -244,15 +245,15 @@ def _key(name: str) -> str:
     return f".{name}" if _IDENTIFIER.match(name) else f'["{name}"]'
 
 
-def _object(data: object, path: str) -> dict[str, object]:
+def json_object(data: object, path: str) -> dict[str, object]:
     if not isinstance(data, dict):
-        raise InputError(f"{path or '<top>'}: expected a JSON object, got {_show(data)}")
+        raise InputError(f"{path or '<top>'}: expected a JSON object, got {show_json(data)}")
     return data
 
 
-def _list(data: object, path: str) -> list[object]:
+def json_array(data: object, path: str) -> list[object]:
     if not isinstance(data, list):
-        raise InputError(f"{path}: expected a JSON array, got {_show(data)}")
+        raise InputError(f"{path}: expected a JSON array, got {show_json(data)}")
     return data
 
 
@@ -265,7 +266,7 @@ def _field(item: Mapping[str, object], key: str, path: str) -> object:
 def _optional_string(item: Mapping[str, object], key: str, path: str) -> str | None:
     value = _field(item, key, path)
     if value is not None and not isinstance(value, str):
-        raise InputError(f"{path}.{key}: expected a string or null, got {_show(value)}")
+        raise InputError(f"{path}.{key}: expected a string or null, got {show_json(value)}")
     return value
 
 
@@ -274,10 +275,10 @@ def _enum(kind: type[_Choice], data: object, path: str) -> _Choice:
     for member in kind:
         if data == member.value:
             return member
-    raise InputError(f"{path}: expected one of {', '.join(names)}, got {_show(data)}")
+    raise InputError(f"{path}: expected one of {', '.join(names)}, got {show_json(data)}")
 
 
-def _show(value: object) -> str:
+def show_json(value: object) -> str:
     """A JSON-like rendering of a value for messages."""
     if value is None:
         return "null"
