@@ -23,7 +23,9 @@ from mtdra.spec import parse_spec
 from mtdra.spec.gr1spec import Semantics
 from verify.cli import main
 from verify.objective import check_objective
+from verify.report import ViolationKind
 from verify.scenario_game import GameState, next_phase, over, scenario_realizable
+from verify.strategy_check import check_strategy
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 NO_SWAP = (Capture.SAME_CELL, Capture.ADJACENT)
@@ -205,6 +207,30 @@ def test_raising_the_phase_skips_a_target(case: tuple[Scenario, dict[str, Any]],
     violation = check_objective(mutant, scenario).violation
     assert violation is not None and violation.kind == "phase", violation
     assert violation.message.startswith(f"target P{skipped[0]}{skipped[1]} skipped")
+
+
+@MUTANTS
+@given(case=won_scenarios(), data=st.data())
+def test_forgetting_a_visited_target_breaks_the_memory(
+        case: tuple[Scenario, dict[str, Any]], data: st.DataObject) -> None:
+    """The phase is the attacker's memory of the targets it has visited: a move into a state
+    that has forgotten the last one is rejected by both checks, each naming what broke."""
+    scenario, strategy = case
+    values = values_of(strategy)
+    candidates = [t for t in strategy["transitions"] if values[t["to"]]["phase"] > 0]
+    assume(candidates)
+    mutant = copy.deepcopy(strategy)
+    index = strategy["transitions"].index(data.draw(st.sampled_from(candidates)))
+    t = mutant["transitions"][index]
+    target = dict(values[t["to"]])
+    target["phase"] -= 1
+    t["to"] = add_state(mutant, target)
+    violation = check_objective(mutant, scenario).violation
+    assert violation is not None and violation.kind == "phase", violation
+    assert violation.message.startswith("the phase falls behind")
+    spec = parse_spec(mutant["spec"]["text"])
+    cex = check_strategy(mutant, spec).counterexample
+    assert cex is not None and cex.kind is ViolationKind.SAFETY and cex.part, cex
 
 
 @MUTANTS

@@ -17,6 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from mtdra.errors import InputError
+from mtdra.gr1 import synthesize
 from mtdra.spec import parse_spec
 from mtdra.spec.gr1spec import GR1Spec
 from verify.cli import main
@@ -539,3 +540,32 @@ def test_the_move_search_handles_one_hot_constraints_over_many_variables() -> No
     moves = satisfying_moves(spec.env_vars, spec.env_safety, dict.fromkeys(names, False))
     assert len(moves) == 40
     assert all(sum(m.values()) == 1 for m in moves)
+
+
+# --- memory ------------------------------------------------------------------------------
+
+HUB_TEXT = (Path(__file__).parent / "golden" / "hub.gr1").read_text(encoding="utf-8")
+HUB = parse_spec(HUB_TEXT, "hub.gr1")
+
+
+def test_breaking_the_memory_starves_a_goal() -> None:
+    """In ``hub.gr1`` the system must visit y = 1 and y = 2 infinitely often, both through the
+    hub y = 0: at the hub only the strategy's memory says which road to take. Merge the states
+    that differ only in memory (every move goes to the state of the same values with the
+    lowest memory) and the strategy keeps taking one road."""
+    strategy = synthesize(HUB)
+    assert strategy is not None
+    data = json.loads(strategy.to_json())
+    assert check_strategy(data, HUB).ok
+    first: dict[tuple[Any, ...], int] = {}
+    for s in sorted(data["states"], key=lambda s: (s["memory"], s["id"])):
+        first.setdefault(tuple(sorted(s["values"].items())), s["id"])
+    values = {s["id"]: tuple(sorted(s["values"].items())) for s in data["states"]}
+    for t in data["transitions"]:
+        t["to"] = first[values[t["to"]]]
+    data["initial"] = sorted({first[values[i]] for i in data["initial"]})
+    cex = check_strategy(data, HUB).counterexample
+    assert cex is not None and cex.kind is ViolationKind.LIVENESS
+    assert cex.part in ("left", "right") and f"{cex.part} is never met" in cex.message
+    assert cex.cycle and all(dict(step.values)["y"] != (1 if cex.part == "left" else 2)
+                             for step in cex.cycle)
