@@ -16,6 +16,9 @@ from pathlib import Path
 import verify
 
 FORBIDDEN_IN_VERIFY = ("mtdra.gr1", "mtdra.symbolic", "mtdra.strategy", "dd")
+# The symbolic mode has its own BDD code on dd; it still may not touch the solver's.
+SYMBOLIC_MODULE = "verify.symbolic_check"
+FORBIDDEN_IN_SYMBOLIC = ("mtdra.gr1", "mtdra.symbolic", "mtdra.strategy")
 VERIFY_DIR = Path(verify.__file__).parent
 
 
@@ -33,7 +36,8 @@ def _is_forbidden(module: str, forbidden: tuple[str, ...]) -> bool:
 
 
 def _verify_modules() -> list[str]:
-    return sorted(f"verify.{p.stem}" for p in VERIFY_DIR.glob("*.py") if p.stem != "__init__")
+    return sorted(f"verify.{p.stem}" for p in VERIFY_DIR.glob("*.py")
+                  if p.stem != "__init__" and f"verify.{p.stem}" != SYMBOLIC_MODULE)
 
 
 def test_importing_every_verify_module_loads_no_solver_code() -> None:
@@ -45,6 +49,12 @@ def test_importing_every_verify_module_loads_no_solver_code() -> None:
     assert "verify.strategy_check" in loaded  # the imports did happen
     bad = sorted(m for m in loaded if _is_forbidden(m, FORBIDDEN_IN_VERIFY))
     assert bad == []
+
+
+def test_the_symbolic_mode_loads_dd_but_no_solver_code() -> None:
+    loaded = _modules_after(f"import {SYMBOLIC_MODULE}")
+    assert SYMBOLIC_MODULE in loaded and "dd" in loaded
+    assert sorted(m for m in loaded if _is_forbidden(m, FORBIDDEN_IN_SYMBOLIC)) == []
 
 
 def test_running_the_verifier_cli_loads_no_solver_code(tmp_path: Path) -> None:
@@ -75,10 +85,12 @@ def test_no_import_statement_in_verify_names_the_solver() -> None:
             elif isinstance(node, ast.Attribute) and node.attr == "import_module":
                 names = ["importlib.import_module"]
             dynamic = ("__import__", "importlib")
+            forbidden = (FORBIDDEN_IN_SYMBOLIC if f"verify.{path.stem}" == SYMBOLIC_MODULE
+                         else FORBIDDEN_IN_VERIFY)
             offenders += [
                 f"{path.name}:{getattr(node, 'lineno', '?')}: {n}"
                 for n in names
-                if _is_forbidden(n, FORBIDDEN_IN_VERIFY) or n.startswith(dynamic)
+                if _is_forbidden(n, forbidden) or n.startswith(dynamic)
             ]
     assert offenders == []
 

@@ -48,6 +48,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--json", action="store_true", help="print the verdict as JSON")
     parser.add_argument(
+        "--symbolic", action="store_true",
+        help="check with BDDs (this checker's own translation, on dd) instead of state by "
+             "state: for strategies whose product is too large to walk",
+    )
+    parser.add_argument(
         "--init", choices=[m.value for m in InitMode], default=InitMode.FORALL_EXISTS.value,
         help="for a Slugs strategy: the initial-state rule it was made under (default: "
              "forall-exists, Slugs' default; forall-forall for --sysInitRoboticsSemantics)",
@@ -60,7 +65,7 @@ def run(args: argparse.Namespace) -> int:
     spec_path = None if args.spec is None else Path(args.spec)
     data, spec = load_strategy(strategy_path, spec_path, InitMode(args.init))
     where = str(strategy_path)
-    result = _located(lambda: check_strategy(data, spec), where)
+    result = _located(lambda: _check(data, spec, args.symbolic), where)
     scenario_path = getattr(args, "scenario", None)
     if scenario_path is None:
         if args.json:
@@ -124,6 +129,16 @@ def load_strategy(
         return data, spec
     spec = _located(lambda: _load_spec(data, spec_path, where), where)
     return data, spec
+
+
+def _check(data: object, spec: GR1Spec, symbolic: bool) -> CheckResult:
+    if not symbolic:
+        return check_strategy(data, spec)
+    # Imported here: the BDD library loads only when asked for.
+    from verify.strategy_file import read_strategy
+    from verify.symbolic_check import check_strategy_symbolically
+
+    return check_strategy_symbolically(read_strategy(data, spec), spec)
 
 
 def verify_objective_file(strategy_path: Path, scenario_path: Path) -> ObjectiveResult:
