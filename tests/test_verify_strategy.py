@@ -569,3 +569,29 @@ def test_breaking_the_memory_starves_a_goal() -> None:
     assert cex.part in ("left", "right") and f"{cex.part} is never met" in cex.message
     assert cex.cycle and all(dict(step.values)["y"] != (1 if cex.part == "left" else 2)
                              for step in cex.cycle)
+
+
+def test_the_explicit_check_refuses_more_states_than_its_limit(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    path = tmp_path / "grant.json"
+    path.write_text(json.dumps(grant_strategy()), encoding="utf-8")
+    assert main([str(path), "--max-states", "5"]) == 2
+    err = capsys.readouterr().err
+    assert "the strategy lists 6 states, more than the explicit check's limit of 5" in err
+    assert "--symbolic" in err
+    assert main([str(path), "--max-states", "6"]) == 0
+
+
+def test_progress_is_reported_on_stderr(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import verify.strategy_check
+
+    monkeypatch.setattr(verify.strategy_check, "PROGRESS_EVERY", 2)
+    path = tmp_path / "grant.json"
+    path.write_text(json.dumps(grant_strategy()), encoding="utf-8")
+    assert main([str(path), "--progress"]) == 0
+    lines = capsys.readouterr().err.splitlines()
+    assert lines and all(line.startswith("explored ") for line in lines)
+    assert lines[0].startswith("explored 2 states")

@@ -27,7 +27,7 @@ from mtdra.spec.gr1spec import GR1Spec, InitMode
 from verify.objective import ObjectiveResult, check_objective
 from verify.report import CheckResult
 from verify.slugs_strategy import from_slugs, is_slugs_strategy
-from verify.strategy_check import check_strategy
+from verify.strategy_check import EXPLICIT_LIMIT, Progress, check_strategy
 from verify.strategy_file import read_spec_source
 
 EXIT_VERIFIED = 0
@@ -53,6 +53,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
              "state: for strategies whose product is too large to walk",
     )
     parser.add_argument(
+        "--max-states", type=int, default=EXPLICIT_LIMIT, metavar="N",
+        help=f"the explicit check stops with an error beyond N product states "
+             f"(default {EXPLICIT_LIMIT}); --symbolic has no such limit",
+    )
+    parser.add_argument(
+        "--progress", action="store_true",
+        help="report the explicit search's progress on stderr",
+    )
+    parser.add_argument(
         "--init", choices=[m.value for m in InitMode], default=InitMode.FORALL_EXISTS.value,
         help="for a Slugs strategy: the initial-state rule it was made under (default: "
              "forall-exists, Slugs' default; forall-forall for --sysInitRoboticsSemantics)",
@@ -65,7 +74,9 @@ def run(args: argparse.Namespace) -> int:
     spec_path = None if args.spec is None else Path(args.spec)
     data, spec = load_strategy(strategy_path, spec_path, InitMode(args.init))
     where = str(strategy_path)
-    result = _located(lambda: _check(data, spec, args.symbolic), where)
+    progress = _report_progress if args.progress else None
+    result = _located(
+        lambda: _check(data, spec, args.symbolic, args.max_states, progress), where)
     scenario_path = getattr(args, "scenario", None)
     if scenario_path is None:
         if args.json:
@@ -131,9 +142,15 @@ def load_strategy(
     return data, spec
 
 
-def _check(data: object, spec: GR1Spec, symbolic: bool) -> CheckResult:
+def _report_progress(states: int, transitions: int, depth: int) -> None:
+    sys.stderr.write(f"explored {states} states, {transitions} transitions, depth {depth}\n")
+    sys.stderr.flush()
+
+
+def _check(data: object, spec: GR1Spec, symbolic: bool, max_states: int = EXPLICIT_LIMIT,
+           progress: Progress | None = None) -> CheckResult:
     if not symbolic:
-        return check_strategy(data, spec)
+        return check_strategy(data, spec, max_states, progress)
     # Imported here: the BDD library loads only when asked for.
     from verify.strategy_file import read_strategy
     from verify.symbolic_check import check_strategy_symbolically

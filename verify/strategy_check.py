@@ -25,9 +25,10 @@ environment moves and unreachable states are ignored: no play uses them.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
+from mtdra.errors import InputError
 from mtdra.spec.ast import BoolConst, Next, Side
 from mtdra.spec.gr1spec import GR1Part, GR1Spec, InitMode, Kind, Semantics
 from verify.evaluate import (
@@ -49,25 +50,36 @@ from verify.valuations import (
     search_valuations,
 )
 
+EXPLICIT_LIMIT = 10_000_000
+"""Product states the explicit check explores at most, by default (``--max-states``)."""
 
-def check_strategy(data: object, spec: GR1Spec) -> CheckResult:
+Progress = Callable[[int, int, int], None]
+"""Called now and then during the search with (states, transitions, depth) so far."""
+
+
+def check_strategy(data: object, spec: GR1Spec, max_states: int = EXPLICIT_LIMIT,
+                   progress: Progress | None = None) -> CheckResult:
     """Verify the strategy ``data`` (parsed strategy.json) against ``spec``.
 
     Raises InputError (with the JSON key path) if ``data`` is malformed or disagrees with
-    ``spec`` on the variables or goals; returns a CheckResult otherwise, verified or with a
-    counterexample.
+    ``spec`` on the variables or goals, or if the product has more than ``max_states``
+    states; returns a CheckResult otherwise, verified or with a counterexample.
     """
     strategy = read_strategy(data, spec)
-    return check_strategy_file(strategy, spec)
+    return check_strategy_file(strategy, spec, max_states, progress)
 
 
-def check_strategy_file(strategy: StrategyFile, spec: GR1Spec) -> CheckResult:
+def check_strategy_file(strategy: StrategyFile, spec: GR1Spec,
+                        max_states: int = EXPLICIT_LIMIT,
+                        progress: Progress | None = None) -> CheckResult:
     """Verify an already-read strategy against ``spec`` (see ``check_strategy``)."""
+    if len(strategy.states) > max_states:
+        raise _too_large(len(strategy.states), max_states)
     product = _Product(spec, strategy)
     exploration = _Exploration(depth={}, parent={}, edges=[])
     violation = _check_initial(product)
     if violation is None:
-        exploration, violation = _explore(product)
+        exploration, violation = _explore(product, progress)
     if violation is None:
         violation = _check_liveness(product, exploration)
     return CheckResult(
@@ -228,7 +240,19 @@ def _check_initial(product: _Product) -> Counterexample | None:
     return None
 
 
-def _explore(product: _Product) -> tuple[_Exploration, Counterexample | None]:
+def _too_large(states: int, limit: int) -> InputError:
+    # The product's states are the strategy's reachable states: at most those it lists.
+    return InputError(
+        f"the strategy lists {states} states, more than the explicit check's limit of "
+        f"{limit}: check it with --symbolic, or raise the limit with --max-states")
+
+
+PROGRESS_EVERY = 100_000
+"""States between two progress reports."""
+
+
+def _explore(product: _Product, progress: Progress | None = None
+             ) -> tuple[_Exploration, Counterexample | None]:
     """Breadth-first search of the product; the first violation found has a shortest trace."""
     strategy = product.strategy
     exploration = _Exploration(depth={}, parent={}, edges=[])
@@ -274,6 +298,8 @@ def _explore(product: _Product) -> tuple[_Exploration, Counterexample | None]:
                 exploration.depth[target.id] = depth + 1
                 exploration.parent[target.id] = source.id
                 queue.append(target.id)
+                if progress is not None and len(queue) % PROGRESS_EVERY == 0:
+                    progress(len(queue), len(exploration.edges), depth + 1)
         if strategy.semantics is Semantics.MOORE and len(answers) > 1:
             first, second = list(answers.values())[:2]
             return exploration, Counterexample(
