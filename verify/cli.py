@@ -28,7 +28,7 @@ from verify.objective import ObjectiveResult, check_objective
 from verify.report import CheckResult
 from verify.slugs_strategy import from_slugs, is_slugs_strategy
 from verify.strategy_check import EXPLICIT_LIMIT, Progress, check_strategy
-from verify.strategy_file import read_spec_source
+from verify.strategy_file import SYMBOLIC_FORMAT, read_spec_source
 
 EXIT_VERIFIED = 0
 EXIT_VIOLATED = 1
@@ -74,6 +74,13 @@ def run(args: argparse.Namespace) -> int:
     spec_path = None if args.spec is None else Path(args.spec)
     data, spec = load_strategy(strategy_path, spec_path, InitMode(args.init))
     where = str(strategy_path)
+    if isinstance(data, dict) and data.get("format") == SYMBOLIC_FORMAT:
+        if getattr(args, "scenario", None) is not None:
+            raise InputError("--scenario checks explicit strategies only (write one with "
+                             "`mtdra synth -o`)").located(where, None)
+        result = _located(lambda: _check_symbolic_file(data, strategy_path, spec), where)
+        _print(result.to_json() if args.json else result.report(), args.json)
+        return EXIT_VERIFIED if result.ok else EXIT_VIOLATED
     progress = _report_progress if args.progress else None
     result = _located(
         lambda: _check(data, spec, args.symbolic, args.max_states, progress), where)
@@ -130,6 +137,17 @@ def load_strategy(
         raise InputError(
             f"not valid JSON: {error.msg}", span, filename=where, source=text
         ) from None
+    if isinstance(data, dict) and "level_of_var" in data and "roots" in data:
+        # dd's dump of a symbolic strategy: its description is in FILE.vars.json.
+        meta_path = strategy_path.with_name(strategy_path.name + ".vars.json")
+        if not meta_path.is_file():
+            raise InputError(f"a BDD dump without its variables file {meta_path}").located(
+                where, None)
+        return load_strategy(meta_path, spec_path, slugs_init)
+    if isinstance(data, dict) and data.get("format") == SYMBOLIC_FORMAT:
+        if spec_path is not None:
+            return data, _read_spec_file(spec_path)[0]
+        return data, _located(lambda: _embedded_spec(data, where), where)
     if is_slugs_strategy(data):
         if spec_path is None:
             raise InputError("a Slugs strategy holds no spec; pass --spec SPEC").located(
@@ -140,6 +158,24 @@ def load_strategy(
         return data, spec
     spec = _located(lambda: _load_spec(data, spec_path, where), where)
     return data, spec
+
+
+def _print(verdict: object, as_json: bool) -> None:
+    text = json.dumps(verdict, indent=1) if as_json else str(verdict)
+    sys.stdout.write(text + "\n")
+
+
+def _check_symbolic_file(meta: dict[str, object], meta_path: Path, spec: GR1Spec
+                         ) -> CheckResult:
+    from verify.symbolic_check import check_symbolic_strategy
+
+    name = meta.get("bdd_file")
+    if not isinstance(name, str) or not name:
+        raise InputError("bdd_file: expected the name of the BDD file")
+    bdd_path = meta_path.with_name(name)
+    if not bdd_path.is_file():
+        raise InputError(f"bdd_file: {bdd_path} is not a file")
+    return check_symbolic_strategy(meta, str(bdd_path), spec)
 
 
 def _report_progress(states: int, transitions: int, depth: int) -> None:
@@ -171,6 +207,17 @@ def verify_file(strategy_path: Path, spec_path: Path | None = None) -> CheckResu
     """Load a strategy file and its spec (embedded, or ``spec_path``) and check it."""
     data, spec = load_strategy(strategy_path, spec_path)
     return _located(lambda: check_strategy(data, spec), str(strategy_path))
+
+
+def _embedded_spec(data: dict[str, object], where: str) -> GR1Spec:
+    from mtdra.spec import parse_spec
+
+    block = data.get("spec")
+    text = block.get("text") if isinstance(block, dict) else None
+    if not isinstance(text, str) or not text.strip():
+        raise InputError("spec.text: the strategy embeds no spec text; pass --spec SPEC")
+    filename = block.get("filename") if isinstance(block, dict) else None
+    return parse_spec(text, filename if isinstance(filename, str) else f"{where}:spec.text")
 
 
 def _read_spec_file(path: Path) -> tuple[GR1Spec, str]:

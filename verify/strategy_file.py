@@ -27,6 +27,9 @@ _Choice = TypeVar("_Choice", Semantics, InitMode)
 
 FORMAT = "mtdra-strategy"
 VERSION = 1
+SYMBOLIC_FORMAT = "mtdra-symbolic-strategy"
+"""The ``.vars.json`` of a symbolic strategy (``mtdra synth --symbolic``), checked by
+``verify.symbolic_check``."""
 
 
 @dataclass(frozen=True)

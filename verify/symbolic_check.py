@@ -57,7 +57,7 @@ from mtdra.spec.ast import (
 from mtdra.spec.gr1spec import GR1Part, GR1Spec, InitMode, Kind, Semantics, Variable
 from verify.evaluate import Value
 from verify.report import CheckResult, Counterexample, TraceStep, ViolationKind
-from verify.strategy_file import StrategyFile
+from verify.strategy_file import SYMBOLIC_FORMAT, StrategyFile
 from verify.valuations import format_valuation, part_label
 
 Function = Any
@@ -650,3 +650,135 @@ def check_product(product: Product) -> CheckResult:
 def check_strategy_symbolically(strategy: StrategyFile, spec: GR1Spec) -> CheckResult:
     """The checks of ``verify.strategy_check.check_strategy_file``, done with BDDs."""
     return check_product(product_of_strategy(strategy, spec))
+
+
+# --- symbolic strategies (mtdra synth --symbolic) --------------------------------------------
+
+SYMBOLIC_ENCODING = "value - lo in binary, most significant digit first"
+
+
+def product_of_symbolic(meta: Mapping[str, object], bdd_file: str, spec: GR1Spec) -> Product:
+    """The product of a symbolic strategy: ``meta`` is its parsed ``.vars.json``, ``bdd_file``
+    the dd JSON dump it names. The tag is the goal memory: from memory j a move allowed by
+    ``strategy[j]`` goes to memory j+1 (mod the number of goals) when ``goal[j]`` holds on
+    it, else stays. Its initial states, memory 0: under forall-exists those satisfying both
+    init parts within ``winning`` (the strategy's choice of start), under forall-forall all
+    that satisfy both, under exists-exists one of the former, under exists-forall one system
+    start good for every environment start.
+
+    InputError (with the key path) if ``meta`` does not describe ``spec``'s variables.
+    """
+    if meta.get("format") != SYMBOLIC_FORMAT or meta.get("version") != 1:
+        raise InputError(f"format: expected {SYMBOLIC_FORMAT!r} version 1")
+    semantics = _choice(Semantics, meta.get("semantics"), "semantics")
+    init = _choice(InitMode, meta.get("init"), "init")
+    if meta.get("encoding") != SYMBOLIC_ENCODING:
+        raise InputError(f"encoding: expected {SYMBOLIC_ENCODING!r}")
+    digits = _read_digits(meta.get("variables"), spec)
+    goals = meta.get("goals")
+    wanted = max(1, len(spec.parts_of(Side.GUARANTEE, Kind.LIVENESS)))
+    if type(goals) is not int or goals != wanted:
+        raise InputError(f"goals: expected {wanted} (the spec's system liveness parts), "
+                         f"got {goals!r}")
+    space = Space(spec, digits, max(1, (goals - 1).bit_length()), "@memory")
+    try:
+        roots = space.bdd.load(bdd_file)
+    except (OSError, ValueError, KeyError, AssertionError) as error:
+        raise InputError(f"cannot load the BDDs of {bdd_file}: {error}") from None
+    if not isinstance(roots, dict):
+        raise InputError(f"{bdd_file}: roots: expected named roots")
+    names = {"winning", *(f"strategy[{j}]" for j in range(goals)),
+             *(f"goal[{j}]" for j in range(goals))}
+    for name in sorted(names):
+        if name not in roots:
+            raise InputError(f"{bdd_file}: roots: missing {name!r}")
+    known = set(space.state_names(False)) | set(space.state_names(True))
+    for name in sorted(names):
+        stray = space.bdd.support(roots[name]) - known
+        if stray:
+            raise InputError(f"{bdd_file}: {name} reads BDD variables the variables file "
+                             f"does not list: {', '.join(sorted(stray))}")
+    now, then = space.tag_names(False), space.tag_names(True)
+    inside = space.domain(spec.variables, False) & space.domain(spec.variables, True)
+    relation = space.false
+    for j in range(goals):
+        met = roots[f"goal[{j}]"]
+        advance = space.number(then, (j + 1) % goals)
+        relation |= (space.number(now, j) & roots[f"strategy[{j}]"] & inside
+                     & ((met & advance) | (~met & space.number(then, j))))
+    starts = space.number(now, 0) & space.domain(spec.variables, False)
+    for part in (*spec.parts_of(Side.ASSUME, Kind.INIT), *spec.parts_of(Side.GUARANTEE,
+                                                                         Kind.INIT)):
+        starts = space.formula(part.formula, starts)
+    initial = _initial(space, init, starts, roots["winning"])
+    return Product(space, initial, relation, semantics, init, None)
+
+
+def _initial(space: Space, init: InitMode, starts: Function, winning: Function) -> Function:
+    spec = space.spec
+    if init is InitMode.FORALL_FORALL:
+        return starts
+    chosen = starts & winning
+    if init is InitMode.FORALL_EXISTS or chosen == space.false:
+        return chosen
+    if init is InitMode.EXISTS_EXISTS:
+        return space.bdd.cube(space.pick(chosen, space.state_names(False)))
+    # exists-forall: one system start that is chosen for every environment start.
+    env_now = space.names(spec.env_vars, False)
+    sys_now = space.names(spec.sys_vars, False)
+    env_starts = space.bdd.exist([*sys_now, *space.tag_names(False)], starts)
+    good = space.bdd.forall(env_now, ~env_starts | chosen)
+    if good == space.false:
+        return space.false
+    one = space.pick(good, sys_now)
+    return chosen & space.bdd.cube(one)
+
+
+def _read_digits(data: object, spec: GR1Spec) -> dict[str, Digits]:
+    if not isinstance(data, list):
+        raise InputError("variables: expected a JSON array")
+    if len(data) != len(spec.variables):
+        raise InputError(f"variables: {len(data)} entries, the spec declares "
+                         f"{len(spec.variables)} variables")
+    result: dict[str, Digits] = {}
+    for k, (entry, variable) in enumerate(zip(data, spec.variables, strict=True)):
+        path = f"variables[{k}]"
+        if not isinstance(entry, dict):
+            raise InputError(f"{path}: expected a JSON object")
+        expected: dict[str, object] = {
+            "name": variable.name, "owner": variable.owner.value,
+            "type": "bool" if variable.is_bool else "int",
+            "lo": 0 if variable.is_bool else variable.lo,
+            "hi": 1 if variable.is_bool else variable.hi,
+        }
+        for key, want in expected.items():
+            if entry.get(key) != want:
+                raise InputError(f"{path}.{key}: {entry.get(key)!r}, but the spec has {want!r} "
+                                 f"(variable '{variable.name}')")
+        width = 1 if variable.is_bool else max(1, (variable.hi - variable.lo).bit_length())
+        lists = []
+        for key in ("digits", "next_digits"):
+            names = entry.get(key)
+            if (not isinstance(names, list) or len(names) != width
+                    or not all(isinstance(n, str) for n in names)):
+                raise InputError(f"{path}.{key}: expected {width} BDD variable names")
+            lists.append(tuple(names))
+        result[variable.name] = Digits(lists[0], lists[1])
+    every = [n for d in result.values() for n in (*d.current, *d.following)]
+    if len(set(every)) != len(every):
+        raise InputError("variables: a BDD variable name is used twice")
+    return result
+
+
+def _choice(kind: type[Semantics] | type[InitMode], data: object, path: str) -> Any:
+    for member in kind:
+        if data == member.value:
+            return member
+    names = ", ".join(m.value for m in kind)
+    raise InputError(f"{path}: expected one of {names}, got {data!r}")
+
+
+def check_symbolic_strategy(meta: Mapping[str, object], bdd_file: str,
+                            spec: GR1Spec) -> CheckResult:
+    """Check a symbolic strategy (see ``product_of_symbolic``) against ``spec``."""
+    return check_product(product_of_symbolic(meta, bdd_file, spec))

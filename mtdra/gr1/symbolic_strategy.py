@@ -14,6 +14,7 @@ JSON dump, plus a small JSON file describing the variable encoding.
 from __future__ import annotations
 
 import json
+import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -33,30 +34,49 @@ def strategy_relation(solution: Solution) -> tuple[Node, ...]:
     game, table, m = solution.game, solution.game.table, solution.game.manager
     env_next = game.digits(game.env_vars, True)
     sys_next = game.digits(game.sys_vars, True)
+    mealy = solution.semantics is Semantics.MEALY
+
+    def answers(level: Node) -> Node:
+        if mealy:
+            # Per (s, x'): the answers y' of the level.
+            return game.sys_trans & level
+        # Per s: the answers y' of the level good for every legal x'.
+        return m.forall(env_next, ~game.env_trans | (game.sys_trans & level))
+
     winning_next = table.prime(solution.winning)
     relations: list[Node] = []
     for j, rings in enumerate(solution.y):
         relation, covered = m.false, m.false
+        # The levels of the module docstring: the first does not depend on (r, i), the second
+        # only on r, so each is built once; a level equal to the one above adds nothing.
+        first = game.sys_goals[j] & winning_next
+        first_options = answers(first)
+        first_exists = m.exist(sys_next, first_options)
+        lower_next = m.false
         for r in range(len(rings)):
+            if r > 0:
+                second = first | lower_next
+                second_options = answers(second)
+                second_exists = m.exist(sys_next, second_options)
+                second_allowed = first_options | (~first_exists & second_options)
+            else:
+                second, second_options, second_exists = first, first_options, first_exists
+                second_allowed = first_options
             for i, x in enumerate(solution.x[j][r]):
                 here = x & ~covered
                 covered |= here
-                first = game.sys_goals[j] & winning_next
-                second = first | table.prime(rings[r - 1]) if r > 0 else first
-                third = second | (~game.env_goals[i] & table.prime(x))
-                levels = (first, second, third)
-                if solution.semantics is Semantics.MEALY:
-                    # Per (s, x'): the answers y' of each level.
-                    options = [game.sys_trans & level for level in levels]
+                if here == m.false:
+                    continue
+                if game.env_goals[i] == m.true:
+                    allowed = second_allowed
                 else:
-                    # Per s: the answers y' of each level good for every legal x'.
-                    options = [
-                        m.forall(env_next, ~game.env_trans | (game.sys_trans & level))
-                        for level in levels
-                    ]
-                exists = [m.exist(sys_next, option) for option in options]
-                allowed = options[0] | (~exists[0] & options[1]) | (~exists[1] & options[2])
-                relation |= here & game.env_trans & game.sys_trans & allowed
+                    third_options = answers(second | (~game.env_goals[i] & table.prime(x)))
+                    allowed = second_allowed | (~second_exists & third_options)
+                if mealy:
+                    relation |= here & game.env_trans & allowed
+                else:
+                    relation |= here & game.env_trans & game.sys_trans & allowed
+            lower_next = table.prime(rings[r])
         relations.append(relation)
     return tuple(relations)
 
@@ -66,7 +86,8 @@ def dump_symbolic(solution: Solution, path: str | Path) -> tuple[Path, Path]:
 
     The roots are ``strategy[j]``, ``goal[j]`` (J_s^j) and ``winning``. The variables file
     lists each specification variable with its owner, domain and BDD variable names (current
-    and next), most significant digit first, in the encoding of ``mtdra.symbolic.encoding``.
+    and next), most significant digit first, in the encoding of ``mtdra.symbolic.encoding``,
+    and holds the spec's text, so that ``mtdra-verify`` can check the strategy on its own.
     """
     target = Path(path)
     relations = strategy_relation(solution)
@@ -75,7 +96,11 @@ def dump_symbolic(solution: Solution, path: str | Path) -> tuple[Path, Path]:
     for j, relation in enumerate(relations):
         roots[f"strategy[{j}]"] = relation
         roots[f"goal[{j}]"] = game.sys_goals[j]
-    game.manager.dump(str(target), roots, filetype="json")
+    with tempfile.TemporaryDirectory() as folder:
+        raw = Path(folder) / "dump.json"
+        game.manager.dump(str(raw), roots, filetype="json")
+        text = canonical_dump(raw.read_text(encoding="utf-8"))
+    write_text_atomic(target, text)
     variables: list[dict[str, Any]] = [
         {
             "name": v.name,
@@ -97,7 +122,52 @@ def dump_symbolic(solution: Solution, path: str | Path) -> tuple[Path, Path]:
         "encoding": "value - lo in binary, most significant digit first",
         "variables": variables,
         "goals": len(relations),
+        "spec": {"name": game.spec.name, "filename": game.spec.filename,
+                 "text": game.spec.source},
     }
     meta_path = target.with_name(target.name + ".vars.json")
     write_text_atomic(meta_path, json.dumps(meta, indent=1) + "\n")
     return target, meta_path
+
+
+def canonical_dump(text: str) -> str:
+    """dd's JSON dump with node numbers that do not depend on memory addresses.
+
+    dd numbers the nodes by their addresses in memory and lists the variable levels in set
+    order, so two runs write different files for the same BDDs. The nodes keep their order
+    (children before parents, as dd's loader reads them one per line); they are numbered 2, 3,
+    ... in that order (1 and -1 mean true and false to the loader), with the sign (a
+    complemented edge) kept, and the levels are sorted. A root that is a constant is written 1
+    or -1, which dd's loader reads (dd writes an address there that it cannot read back).
+    """
+    lines = text.splitlines()
+    entries = [json.loads("{" + line.rstrip(",") + "}") for line in lines
+               if line not in ("{", "}") and line.strip()]
+    number: dict[int, int] = {}
+    nodes: list[tuple[int, list[Any]]] = []
+    levels: dict[str, int] = {}
+    roots: dict[str, Any] = {}
+    for entry in entries:
+        if "level_of_var" in entry:
+            levels = entry["level_of_var"]
+        elif "roots" in entry:
+            roots = entry["roots"]
+        else:
+            ((key, node),) = entry.items()
+            number[int(key)] = len(number) + 2  # dd's loader reads 1 and -1 as constants
+            nodes.append((int(key), node))
+
+    def renamed(ref: Any) -> Any:
+        if isinstance(ref, str):
+            return ref
+        if abs(ref) not in number:
+            # A constant root: dd writes the address of CUDD's one constant node (negated for
+            # false), which its own loader cannot read; the loader reads 1 and -1.
+            return 1 if ref > 0 else -1
+        return number[ref] if ref > 0 else -number[-ref]
+
+    body = [f'"level_of_var": {json.dumps(dict(sorted(levels.items())))}',
+            f'"roots": {json.dumps({k: renamed(v) for k, v in roots.items()})}']
+    for key, (level, low, high) in nodes:
+        body.append(f'"{number[key]}": {json.dumps([level, renamed(low), renamed(high)])}')
+    return "{\n" + ",\n".join(body) + "\n}\n"

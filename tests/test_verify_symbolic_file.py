@@ -1,0 +1,177 @@
+"""Symbolic strategies (``mtdra synth --symbolic``) checked by ``mtdra-verify``'s symbolic mode,
+and their files written byte for byte the same on every run."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import pytest
+from gen import gr1_specs
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from mtdra.errors import InputError
+from mtdra.gr1 import dump_symbolic, solve
+from mtdra.gr1.symbolic_strategy import canonical_dump
+from mtdra.spec import parse_spec
+from mtdra.spec.gr1spec import GR1Spec, InitMode, Semantics
+from verify.cli import main
+from verify.report import ViolationKind
+from verify.symbolic_check import check_symbolic_strategy
+
+ROOT = Path(__file__).resolve().parent.parent
+HUB_TEXT = (ROOT / "tests" / "golden" / "hub.gr1").read_text(encoding="utf-8")
+HUB = parse_spec(HUB_TEXT, "hub.gr1")
+
+
+def dump(spec: GR1Spec, folder: Path, semantics: Semantics = Semantics.MEALY,
+         init: InitMode = InitMode.FORALL_EXISTS) -> tuple[Path, Path] | None:
+    solution = solve(spec, semantics=semantics, init=init)
+    if not solution.realizable:
+        return None
+    return dump_symbolic(solution, folder / "strategy.dd.json")
+
+
+def meta_of(path: Path) -> dict[str, Any]:
+    data: dict[str, Any] = json.loads(path.read_text(encoding="utf-8"))
+    return data
+
+
+def test_a_symbolic_strategy_is_verified_from_either_file(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    files = dump(HUB, tmp_path)
+    assert files is not None
+    bdds, meta = files
+    for name in (bdds, meta):
+        assert main([str(name)]) == 0
+        assert capsys.readouterr().out.startswith("verified: 8 states, 16 transitions")
+    assert meta_of(meta)["spec"]["text"] == HUB_TEXT
+    assert main([str(bdds), "--scenario", "x.yaml"]) == 2
+    assert "--scenario checks explicit strategies only" in capsys.readouterr().err
+
+
+def test_symbolic_strategy_files_are_the_same_on_every_run(tmp_path: Path) -> None:
+    first, second = tmp_path / "a", tmp_path / "b"
+    first.mkdir()
+    second.mkdir()
+    one, two = dump(HUB, first), dump(HUB, second)
+    assert one is not None and two is not None
+    assert one[0].read_bytes() == two[0].read_bytes()
+    assert one[1].read_text().replace("strategy.dd.json", "") == two[1].read_text().replace(
+        "strategy.dd.json", "")
+
+
+def test_canonical_dump_keeps_the_bdds() -> None:
+    from dd import cudd
+
+    bdd = cudd.BDD()
+    bdd.declare("a", "b", "c")
+    u = bdd.add_expr(r"(a /\ ~ b) \/ c")
+    v = ~u & bdd.var("b")
+    raw = Path(__file__).parent / "_raw_dump.json"
+    try:
+        bdd.dump(str(raw), {"u": u, "v": v}, filetype="json")
+        text = canonical_dump(raw.read_text(encoding="utf-8"))
+    finally:
+        raw.unlink()
+    again = cudd.BDD()
+    again.declare("a", "b", "c")
+    copy = Path(__file__).parent / "_canonical_dump.json"
+    try:
+        copy.write_text(text, encoding="utf-8")
+        roots = again.load(str(copy))
+    finally:
+        copy.unlink()
+    assert again.to_expr(roots["u"]) == again.to_expr(again.add_expr(r"(a /\ ~ b) \/ c"))
+    assert roots["v"] == ~roots["u"] & again.var("b")
+
+
+def _rewrite(bdds: Path, change: dict[str, Callable[[Any, dict[str, Any]], Any]]) -> None:
+    """Replace roots of a symbolic strategy by ``change[name](bdd, roots)``, keeping the
+    others."""
+    from dd import cudd
+
+    bdd = cudd.BDD()
+    roots = bdd.load(str(bdds))
+    for name, make in change.items():
+        roots[name] = make(bdd, roots)
+    raw = bdds.with_name("raw.json")
+    bdd.dump(str(raw), roots, filetype="json")
+    bdds.write_text(canonical_dump(raw.read_text(encoding="utf-8")), encoding="utf-8")
+    raw.unlink()
+
+
+def test_a_strategy_that_forgets_its_goal_starves_one(tmp_path: Path) -> None:
+    """Both goals' relations say: from the hub always take road 1. The memory still changes,
+    but the strategy no longer reads it."""
+    files = dump(HUB, tmp_path)
+    assert files is not None
+    bdds, meta = files
+    digits = {v["name"]: v for v in meta_of(meta)["variables"]}
+    hi, lo = digits["y"]["digits"]
+    hi_next, lo_next = digits["y"]["next_digits"]
+
+    def road_one(bdd: Any, roots: dict[str, Any]) -> Any:
+        v = bdd.var
+        return ((~v(hi) & ~v(lo) & ~v(hi_next) & v(lo_next))
+                | ((v(hi) | v(lo)) & ~v(hi_next) & ~v(lo_next)))
+
+    _rewrite(bdds, {"strategy[0]": road_one, "strategy[1]": road_one})
+    result = check_symbolic_strategy(meta_of(meta), str(bdds), HUB)
+    cex = result.counterexample
+    assert cex is not None and cex.kind is ViolationKind.LIVENESS
+    assert cex.part == "right" and cex.cycle
+    assert all(dict(step.values)["y"] != 2 for step in (*cex.stem, *cex.cycle))
+    assert result.report().splitlines()[1].split()[:3] == ["step", "state", "memory"]
+
+
+def test_a_strategy_without_an_answer_for_some_input_is_a_dead_end(tmp_path: Path) -> None:
+    files = dump(HUB, tmp_path)
+    assert files is not None
+    bdds, meta = files
+    go = meta_of(meta)["variables"][0]["next_digits"][0]
+    _rewrite(bdds, {"strategy[0]": lambda bdd, roots: roots["strategy[0]"] & ~bdd.var(go)})
+    cex = check_symbolic_strategy(meta_of(meta), str(bdds), HUB).counterexample
+    assert cex is not None and cex.kind is ViolationKind.DEAD_END and cex.step == 1
+    assert dict(cex.inputs or ()) == {"go": True}
+
+
+@pytest.mark.parametrize(("change", "message"), [
+    (lambda m: m.__setitem__("format", "x"), "format: expected 'mtdra-symbolic-strategy'"),
+    (lambda m: m.__setitem__("goals", 3), "goals: expected 2"),
+    (lambda m: m["variables"][1].__setitem__("hi", 3),
+     "variables[1].hi: 3, but the spec has 2 (variable 'y')"),
+    (lambda m: m["variables"][1].__setitem__("digits", ["y.1"]),
+     "variables[1].digits: expected 2 BDD variable names"),
+    (lambda m: m["variables"].pop(), "variables: 1 entries, the spec declares 2 variables"),
+    (lambda m: m.__setitem__("semantics", "both"), "semantics: expected one of mealy, moore"),
+])
+def test_a_variables_file_that_does_not_fit_the_spec(
+    tmp_path: Path, change: Any, message: str
+) -> None:
+    files = dump(HUB, tmp_path)
+    assert files is not None
+    meta = meta_of(files[1])
+    change(meta)
+    with pytest.raises(InputError) as caught:
+        check_symbolic_strategy(meta, str(files[0]), HUB)
+    assert caught.value.message.startswith(message), caught.value.message
+
+
+@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(data=st.data())
+def test_symbolic_strategies_of_random_specs_are_verified(
+    data: st.DataObject, tmp_path_factory: pytest.TempPathFactory
+) -> None:
+    semantics = data.draw(st.sampled_from(Semantics), label="semantics")
+    init = data.draw(st.sampled_from(InitMode), label="init")
+    spec = data.draw(gr1_specs(moore=semantics is Semantics.MOORE), label="spec")
+    files = dump(spec, tmp_path_factory.mktemp("symbolic"), semantics, init)
+    if files is None:
+        return
+    result = check_symbolic_strategy(meta_of(files[1]), str(files[0]), spec)
+    assert result.ok, result.report()
