@@ -1,0 +1,183 @@
+"""The tools that are measured: how to call each one, and how to read its verdict.
+
+* ``mtdra``: ``mtdra synth SPEC --semantics S`` for the verdict; with ``-o strategy.json`` for
+  the explicit strategy. Exit code 0 realizable, 1 unrealizable.
+* ``omega``: ``python -m bench.omega_peer TRANSLATION --phase P`` (see ``bench.omega_peer``),
+  same exit codes. Present when ``import omega`` works.
+* ``slugs``: the executable named by the environment variable ``SLUGS``. Its verdict is the
+  line ``RESULT: Specification is realizable.`` (or ``unrealizable``) on its output. For the
+  verdict alone it is called with ``--onlyRealizability`` when the binary knows that option
+  (older versions; without it they build a strategy) and with the file alone otherwise (newer
+  versions, which dropped the option and only build a strategy when asked); for the strategy
+  with ``--explicitStrategy --jsonOutput``, the strategy going to standard output. Slugs solves
+  Mealy games only, so it is not run on Moore instances.
+"""
+
+from __future__ import annotations
+
+import importlib
+import os
+import re
+import shutil
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+from bench.instances import Files, Instance
+from bench.measure import Measurement, run_measured
+
+ROOT = Path(__file__).resolve().parent.parent
+PHASES = ("realizability", "synthesis")
+TOOL_NAMES = ("mtdra", "omega", "slugs")
+REALIZABLE = "realizable"
+UNREALIZABLE = "unrealizable"
+
+_SLUGS_RESULT = re.compile(r"RESULT: Specification is (realizable|unrealizable)\.")
+# The smallest realizable game in Slugs' input format: no variables, one trivial goal.
+_SLUGS_PROBE = "[INPUT]\n\n[OUTPUT]\n\n[SYS_LIVENESS]\n1\n"
+
+
+@dataclass(frozen=True)
+class Call:
+    """One command to measure; ``stdout`` is where its standard output goes."""
+
+    command: list[str]
+    stdout: Path
+    stderr: Path
+
+
+def child_env() -> dict[str, str]:
+    """The environment of every measured process: ours, with this checkout first on the path
+    so that Python children run the same code as the runner."""
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join(
+        p for p in (str(ROOT), env.get("PYTHONPATH", "")) if p)
+    return env
+
+
+def exit_code_verdict(m: Measurement) -> str | None:
+    """The verdict of a run that follows mtdra's exit codes; None for anything else."""
+    return {0: REALIZABLE, 1: UNREALIZABLE}.get(m.exit_code)
+
+
+class Tool:
+    """A tool under measurement. Subclasses say how to call it and read its answer."""
+
+    name = ""
+
+    def applies(self, instance: Instance) -> bool:
+        return True
+
+    def call(self, instance: Instance, files: Files, phase: str, log_stem: Path) -> Call:
+        raise NotImplementedError
+
+    def verdict(self, m: Measurement, call: Call) -> str | None:
+        return exit_code_verdict(m)
+
+    def describe(self) -> str:
+        return self.name
+
+
+class Mtdra(Tool):
+    name = "mtdra"
+
+    def call(self, instance: Instance, files: Files, phase: str, log_stem: Path) -> Call:
+        command = [sys.executable, "-m", "mtdra.cli", "synth", str(files.spec),
+                   "--semantics", instance.semantics]
+        if phase == "synthesis":
+            command += ["-o", str(log_stem.parent / "mtdra-strategy.json")]
+        return Call(command, log_stem.with_suffix(".out"), log_stem.with_suffix(".err"))
+
+    def describe(self) -> str:
+        from importlib.metadata import version
+
+        return f"mtdra {version('mtdra')} (dd {version('dd')})"
+
+
+class Omega(Tool):
+    name = "omega"
+
+    def call(self, instance: Instance, files: Files, phase: str, log_stem: Path) -> Call:
+        assert files.omega is not None, "the instance was prepared without omega's translation"
+        command = [sys.executable, "-m", "bench.omega_peer", str(files.omega), "--phase", phase]
+        return Call(command, log_stem.with_suffix(".out"), log_stem.with_suffix(".err"))
+
+    def describe(self) -> str:
+        from importlib.metadata import version
+
+        return f"omega {version('omega')} (dd {version('dd')})"
+
+
+class Slugs(Tool):
+    name = "slugs"
+
+    def __init__(self, binary: str, only_realizability: bool) -> None:
+        self.binary = binary
+        self.only_realizability = only_realizability
+
+    def applies(self, instance: Instance) -> bool:
+        return instance.semantics == "mealy"
+
+    def call(self, instance: Instance, files: Files, phase: str, log_stem: Path) -> Call:
+        assert files.slugsin is not None, "the instance was prepared without a Slugs file"
+        if phase == "synthesis":
+            return Call([self.binary, "--explicitStrategy", "--jsonOutput", str(files.slugsin)],
+                        log_stem.parent / "slugs-strategy.json", log_stem.with_suffix(".err"))
+        flags = ["--onlyRealizability"] if self.only_realizability else []
+        return Call([self.binary, *flags, str(files.slugsin)], log_stem.with_suffix(".out"),
+                    log_stem.with_suffix(".err"))
+
+    def verdict(self, m: Measurement, call: Call) -> str | None:
+        return slugs_verdict(m, call)
+
+    def describe(self) -> str:
+        how = ("`slugs --onlyRealizability FILE`" if self.only_realizability
+               else "`slugs FILE` (this version has no --onlyRealizability)")
+        return f"Slugs {self.binary}; verdict only with {how}"
+
+
+def slugs_verdict(m: Measurement, call: Call) -> str | None:
+    """The verdict Slugs printed (it exits 0 either way); None if it failed or printed none."""
+    if m.exit_code != 0:
+        return None
+    texts = [call.stderr.read_text(encoding="utf-8", errors="replace")]
+    if call.stdout.suffix != ".json":  # a strategy file may be large and holds no verdict
+        texts.append(call.stdout.read_text(encoding="utf-8", errors="replace"))
+    found = {match.group(1) for text in texts for match in _SLUGS_RESULT.finditer(text)}
+    return found.pop() if len(found) == 1 else None
+
+
+def omega_problem() -> str | None:
+    """Why omega cannot run here, or None if it can."""
+    try:
+        importlib.import_module("omega.games.gr1")
+        importlib.import_module("omega.symbolic.temporal")
+    except ImportError as error:
+        return f"import omega failed ({error}); pip install -e '.[bench]'"
+    return None
+
+
+def slugs_binary() -> tuple[str | None, str | None]:
+    """The Slugs executable named by ``$SLUGS``, or None and the reason."""
+    named = os.environ.get("SLUGS")
+    if not named:
+        return None, "SLUGS is not set (set it to the slugs executable)"
+    found = shutil.which(named)
+    if found is None:
+        return None, f"SLUGS={named} is not an executable"
+    return found, None
+
+
+def slugs_knows_only_realizability(binary: str, folder: Path, timeout: float) -> bool:
+    """Whether this Slugs accepts ``--onlyRealizability``: run it once on a tiny game.
+
+    A binary that does not answer within ``timeout`` (at most 10 s) is taken not to.
+    """
+    probe = folder / "probe.slugsin"
+    folder.mkdir(parents=True, exist_ok=True)
+    probe.write_text(_SLUGS_PROBE, encoding="utf-8")
+    call = Call([binary, "--onlyRealizability", str(probe)], folder / "probe.out",
+                folder / "probe.err")
+    m = run_measured(call.command, timeout=min(timeout, 10.0), stdout=call.stdout,
+                     stderr=call.stderr)
+    return not m.timed_out and slugs_verdict(m, call) == REALIZABLE

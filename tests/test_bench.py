@@ -1,0 +1,181 @@
+"""The benchmark runner ``python -m bench``: instances, schedule, timeouts and outputs.
+
+Fast tests only, with no assertion on times. Slugs is replaced by small shell scripts set as
+``$SLUGS``: one that answers at once, one that sleeps past the time limit.
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from bench.cli import main
+from bench.instances import Files, Instance, grid_scenario, scenario_text
+from bench.measure import Measurer
+from bench.omega_peer import omega_names
+from bench.report import CSV_COLUMNS
+from bench.runner import Result, disagreements
+from bench.tools import Call, Mtdra
+from mtdra.scenario.model import parse_scenario
+from mtdra.spec import parse_spec
+from mtdra.spec.gr1spec import Semantics
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _grid(n: int) -> Instance:
+    return Instance(f"grid{n}", "grid", n, "int", "mealy", grid_scenario(n))
+
+
+@pytest.mark.parametrize(("n", "targets"), [
+    (4, ((1, 2), (2, 2), (2, 1))),
+    (16, ((1, 8), (8, 8), (8, 1))),
+])
+def test_grid_instance_has_the_family_targets_and_starts(
+        n: int, targets: tuple[tuple[int, int], ...]) -> None:
+    scenario = parse_scenario(scenario_text(_grid(n)), f"grid{n}.yaml")
+    assert (scenario.rows, scenario.cols) == (n, n)
+    assert scenario.targets == targets
+    assert scenario.attacker == (1, 1)
+    assert scenario.defenders == ((n, n),)
+    assert scenario.rules.defender_may_stay and scenario.rules.attacker_may_stay
+    assert scenario.rules.capture.value == "same_cell"
+    assert scenario.rules.neighbourhood == 4
+    assert scenario.semantics is Semantics.MEALY
+
+
+def test_grids_smaller_than_four_are_refused() -> None:
+    with pytest.raises(ValueError, match="n >= 4"):
+        grid_scenario(3)
+    assert main(["--sizes", "3", "--no-paper"]) == 2
+
+
+def _rows(path: Path) -> list[dict[str, str]]:
+    with path.open(encoding="utf-8", newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def _bench(args: list[str], env: dict[str, str]) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "bench", *args], cwd=ROOT, env=env,
+                          capture_output=True, text=True, timeout=120)
+
+
+def _env_without_slugs() -> dict[str, str]:
+    return {k: v for k, v in os.environ.items() if k != "SLUGS"}
+
+
+def test_mtdra_run_writes_results_table_and_plot(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    done = _bench(["--sizes", "4", "--repeat", "1", "--tools", "mtdra", "--no-paper",
+                   "--out", str(out)], _env_without_slugs())
+    assert done.returncode == 0, done.stdout + done.stderr
+    rows = _rows(out / "results.csv")
+    assert rows and list(rows[0]) == list(CSV_COLUMNS)
+    assert [(r["instance"], r["tool"], r["phase"], r["status"], r["verdict"], r["runs"])
+            for r in rows] == [("grid4", "mtdra", "realizability", "ok", "realizable", "1"),
+                               ("grid4", "mtdra", "synthesis", "ok", "realizable", "1")]
+    assert all(r["ratio"] == "1.0000" for r in rows)
+    assert (out / "scaling.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert (out / "runs" / "grid4" / "mtdra-strategy.json").is_file()
+    table = (out / "table.md").read_text(encoding="utf-8")
+    assert "python -m bench --sizes 4 --repeat 1 --tools mtdra --no-paper" in table
+    assert "| grid4 | mtdra | synthesis | realizable |" in table
+    first_row = done.stdout.splitlines()[2].split()
+    assert [first_row[k] for k in (0, 1, 2, 3, -1)] == [
+        "grid4", "mtdra", "realizability", "realizable", "1.00"]
+
+
+def _fake_slugs(path: Path, body: str) -> Path:
+    path.write_text("#!/bin/sh\n" + body, encoding="utf-8")
+    path.chmod(0o755)
+    return path
+
+
+def test_fake_slugs_is_picked_up_and_takes_turns_with_mtdra(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    log = tmp_path / "calls.log"
+    slugs = _fake_slugs(tmp_path / "slugs", f'echo "$@" >> {log}\n'
+                        'echo "RESULT: Specification is realizable." >&2\n')
+    monkeypatch.setenv("SLUGS", str(slugs))
+
+    # mtdra's runs are real in the test above; here a stand-in that answers "realizable"
+    # at once keeps the test fast.
+    def instant(self: Mtdra, instance: Instance, files: Files, phase: str,
+                log_stem: Path) -> Call:
+        return Call(["/bin/sh", "-c", "exit 0"], log_stem.with_suffix(".out"),
+                    log_stem.with_suffix(".err"))
+
+    monkeypatch.setattr(Mtdra, "call", instant)
+    out = tmp_path / "out"
+    code = main(["--sizes", "4", "--repeat", "2", "--tools", "mtdra,slugs", "--no-paper",
+                 "--out", str(out)])
+    assert code == 0
+    runs = _rows(out / "runs.csv")
+    assert [(r["tool"], r["phase"], r["repetition"]) for r in runs] == [
+        (tool, phase, rep) for phase in ("realizability", "synthesis") for rep in ("1", "2")
+        for tool in ("mtdra", "slugs")]
+    assert {r["verdict"] for r in runs} == {"realizable"}
+    calls = log.read_text(encoding="utf-8").splitlines()
+    assert calls[0].startswith("--onlyRealizability ")  # the probe, which it answers
+    assert calls[1] == f"--onlyRealizability {out / 'instances' / 'grid4.slugsin'}"
+    assert calls[-1].startswith("--explicitStrategy --jsonOutput ")
+    slugs_rows = [r for r in _rows(out / "results.csv") if r["tool"] == "slugs"]
+    assert [(r["phase"], r["status"], r["runs"]) for r in slugs_rows] == [
+        ("realizability", "ok", "2"), ("synthesis", "ok", "2")]
+    assert "Slugs" in (out / "table.md").read_text(encoding="utf-8")
+
+
+def test_a_run_over_the_time_limit_is_a_timeout_and_larger_grids_are_skipped(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    slugs = _fake_slugs(tmp_path / "slugs", "exec sleep 30\n")
+    monkeypatch.setenv("SLUGS", str(slugs))
+    out = tmp_path / "out"
+    code = main(["--sizes", "4,6", "--repeat", "3", "--tools", "slugs", "--timeout", "0.3",
+                 "--no-paper", "--out", str(out)])
+    assert code == 0  # a timeout is no failure
+    rows = _rows(out / "results.csv")
+    assert [(r["instance"], r["phase"], r["status"]) for r in rows] == [
+        ("grid4", "realizability", "timeout"), ("grid4", "synthesis", "skipped"),
+        ("grid6", "realizability", "skipped"), ("grid6", "synthesis", "skipped")]
+    assert len(_rows(out / "runs.csv")) == 1  # the remaining repetitions were skipped
+    assert "| grid4 | slugs | realizability | timeout | > 0.3 s |" in (
+        out / "table.md").read_text(encoding="utf-8")
+
+
+def test_disagreeing_verdicts_are_reported() -> None:
+    grid = _grid(4)
+    agree = [Result(grid, "mtdra", "realizability", verdicts=["realizable"]),
+             Result(grid, "slugs", "realizability", verdicts=["realizable"]),
+             Result(grid, "omega", "synthesis", status="timeout")]
+    assert disagreements(agree) == []
+    differ = [*agree, Result(grid, "omega", "realizability", verdicts=["unrealizable"])]
+    assert disagreements(differ) == [
+        "DISAGREE grid4: mtdra realizability realizable, slugs realizability realizable, "
+        "omega realizability unrealizable"]
+
+
+def test_peak_memory_is_that_of_each_child_alone(tmp_path: Path) -> None:
+    big = [sys.executable, "-c", "b = bytearray(200 * 2**20); b[::4096] = b'x' * len(b[::4096])"]
+    small = ["/bin/sh", "-c", "exit 3"]
+    with Measurer() as measurer:
+        first = measurer.measure(big, timeout=60, stdout=tmp_path / "1.out",
+                                 stderr=tmp_path / "1.err")
+        second = measurer.measure(small, timeout=60, stdout=tmp_path / "2.out",
+                                  stderr=tmp_path / "2.err")
+    assert first.exit_code == 0 and first.peak_rss_mib >= 200
+    assert second.exit_code == 3 and not second.timed_out
+    assert second.peak_rss_mib < 100
+
+
+def test_omega_names_are_identifiers_and_distinct() -> None:
+    spec = parse_spec("env d[1..2][1..2]\nsys a[1..2] : 0..3\nsys x : bool\n"
+                      "guarantee G F x\n", "names.gr1")
+    names = omega_names(spec)
+    assert names["d[1][2]"] == "d_1_2" and names["a[2]"] == "a_2" and names["x"] == "x"
+    clash = parse_spec("sys a : 0..3\nsys a_0 : bool\nguarantee G F a_0\n", "clash.gr1")
+    assert omega_names(clash) == {"a": "v0", "a_0": "v1"}
