@@ -22,6 +22,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from mtdra.errors import InputError
+
 FORMAT = "mtdra-strategy"
 VERSION = 1
 
@@ -117,6 +119,16 @@ class ExplicitStrategy:
     def write(self, path: str | os.PathLike[str]) -> None:
         """Write :meth:`to_json` to ``path`` atomically (a temporary file, then a rename)."""
         write_text_atomic(Path(path), self.to_json())
+
+
+def write_output(path: str | Path, text: str) -> None:
+    """Write a command's output file atomically (``write_text_atomic``); an ``InputError``
+    naming the file if it cannot be written."""
+    try:
+        write_text_atomic(Path(path), text)
+    except OSError as error:
+        raise InputError(f"cannot write the file: {error.strerror}",
+                         filename=str(path)) from None
 
 
 def write_text_atomic(path: Path, text: str) -> None:

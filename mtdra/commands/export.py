@@ -48,9 +48,9 @@ def run(args: argparse.Namespace) -> int:
                              hint=f"choose one of {', '.join(exporters)}")
         text = exporters[args.format](load_spec_or_scenario(args.input))
     if args.output:
-        from mtdra.commands.generate import write_atomic
+        from mtdra.strategy import write_output
 
-        write_atomic(args.output, text)
+        write_output(args.output, text)
     else:
         sys.stdout.write(text)
     return 0

@@ -4,15 +4,13 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 from typing import Any
 
-from mtdra.errors import InputError
 from mtdra.scenario.generate import generate, generate_literal
 from mtdra.scenario.insights import explain
 from mtdra.scenario.model import load_scenario
 from mtdra.spec import check_text
-from mtdra.strategy import write_text_atomic
+from mtdra.strategy import write_output
 
 
 def register(subparsers: Any) -> None:
@@ -34,22 +32,13 @@ def register(subparsers: Any) -> None:
     parser.set_defaults(func=run)
 
 
-def write_atomic(path: str | Path, text: str) -> None:
-    """Write ``text`` to ``path`` with no half-written file left; an ``InputError`` if not."""
-    try:
-        write_text_atomic(Path(path), text)
-    except OSError as error:
-        raise InputError(f"cannot write the file: {error.strerror}",
-                         filename=str(path)) from None
-
-
 def run(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario)
     text = generate_literal(scenario) if args.literal else generate(scenario, args.encoding)
     # The generated text must pass our own checker; a failure here is a bug, not user error.
     check_text(text, f"<generated from {args.scenario}>")
     if args.output:
-        write_atomic(args.output, text)
+        write_output(args.output, text)
     else:
         sys.stdout.write(text)
     if args.explain:

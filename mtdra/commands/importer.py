@@ -32,9 +32,9 @@ def run(args: argparse.Namespace) -> int:
                          hint=f"expected one of {', '.join(readers)}")
     text = readers[suffix](read_source(args.input), args.input)
     if args.output:
-        from mtdra.commands.generate import write_atomic
+        from mtdra.strategy import write_output
 
-        write_atomic(args.output, text)
+        write_output(args.output, text)
     else:
         sys.stdout.write(text)
     return 0

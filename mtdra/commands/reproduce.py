@@ -41,7 +41,7 @@ from mtdra.scenario.study import (
     strategy_data,
 )
 from mtdra.spec.gr1spec import Semantics
-from mtdra.strategy import write_text_atomic
+from mtdra.strategy import write_output
 
 DEFAULT_OUTPUT = Path("docs") / "reproduction.md"
 EXAMPLE1 = Path(mtdra.__file__).resolve().parent.parent / "examples" / "paper_example1.yaml"
@@ -83,12 +83,7 @@ def run(args: argparse.Namespace) -> int:
     if not folder.is_dir():
         raise InputError(f"cannot write the file: no folder {folder}",
                          filename=str(args.output))
-    text = render()
-    try:
-        write_text_atomic(Path(args.output), text)
-    except OSError as error:
-        raise InputError(f"cannot write the file: {error.strerror}",
-                         filename=str(args.output)) from None
+    write_output(args.output, render())
     return 0
 
 
