@@ -8,10 +8,10 @@ by ``write_translation`` (``.json``), builds omega's automaton, solves the game 
 its states, so this phase does less work than mtdra's and Slugs' explicit strategies.
 Exit codes as ``mtdra synth``: 0 realizable, 1 unrealizable, 2 bad input.
 
-The translation follows ``tests/test_omega.py``, which cross-checks verdicts on random specs:
+``tests/test_omega.py`` uses this translation to cross-check verdicts on random specs.
 omega's defaults (Moore, ``plus_one``, ``\\E \\A``) are set to the game mtdra solves (the
 chosen semantics, no ``plus_one``, initial condition ``\\A \\E``); integer domains are added to
-the init and action parts. Two things are new here: names that are not omega identifiers
+the init and action parts. Names that are not omega identifiers
 (array elements such as ``a[2][3]``) are renamed (``a_2_3``), and a liveness formula with a
 next value is refused, because omega's goals must be predicates of a state.
 
