@@ -22,7 +22,9 @@ from mtdra.spec.ast import (
     Arith,
     ArithOp,
     Binary,
+    BinOp,
     BoolConst,
+    CmpOp,
     Compare,
     Expr,
     IntConst,
@@ -31,6 +33,12 @@ from mtdra.spec.ast import (
     Not,
 )
 from mtdra.spec.gr1spec import GR1Spec
+
+BINOP_SYMBOLS = {BinOp.IFF: "<->", BinOp.IMPLIES: "->", BinOp.OR: "|", BinOp.AND: "&"}
+"""The connectives as SMV and Slugs' structured format both write them."""
+CMPOP_SYMBOLS = {CmpOp.EQ: "=", CmpOp.NE: "!=", CmpOp.LT: "<", CmpOp.LE: "<=", CmpOp.GT: ">",
+                 CmpOp.GE: ">="}
+"""The comparisons as SMV and Slugs' structured format both write them."""
 
 
 class ExportError(InputError):

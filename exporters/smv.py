@@ -13,11 +13,10 @@ Names ``a[2][3]`` are written ``a__2__3`` (:func:`smv_name`).
 
 from __future__ import annotations
 
-from exporters.common import ExportError, is_int_term, push_next
+from exporters.common import BINOP_SYMBOLS, CMPOP_SYMBOLS, ExportError, is_int_term, push_next
 from mtdra.spec.ast import (
     Arith,
     Binary,
-    BinOp,
     BoolConst,
     CmpOp,
     Compare,
@@ -29,9 +28,6 @@ from mtdra.spec.ast import (
 )
 from mtdra.spec.gr1spec import GR1Spec, Variable
 
-BINOP_SYMBOLS = {BinOp.IFF: "<->", BinOp.IMPLIES: "->", BinOp.OR: "|", BinOp.AND: "&"}
-CMPOP_SYMBOLS = {CmpOp.EQ: "=", CmpOp.NE: "!=", CmpOp.LT: "<", CmpOp.LE: "<=", CmpOp.GT: ">",
-                 CmpOp.GE: ">="}
 RESERVED = frozenset({"MODULE", "VAR", "IVAR", "DEFINE", "ASSIGN", "INIT", "TRANS", "INVAR",
                       "LTLSPEC", "SPEC", "CTLSPEC", "INVARSPEC", "TRUE", "FALSE", "next",
                       "init", "case", "esac", "boolean", "integer", "X", "G", "F", "U", "V",

@@ -15,12 +15,19 @@ Formulas are fully parenthesized; names are mangled by :mod:`exporters.slugs_nam
 
 from __future__ import annotations
 
-from exporters.common import ExportError, is_int_term, linear_form, push_next, subtract
+from exporters.common import (
+    BINOP_SYMBOLS,
+    CMPOP_SYMBOLS,
+    ExportError,
+    is_int_term,
+    linear_form,
+    push_next,
+    subtract,
+)
 from exporters.slugs_names import to_slugs
 from mtdra.spec.ast import (
     Arith,
     Binary,
-    BinOp,
     BoolConst,
     CmpOp,
     Compare,
@@ -33,9 +40,6 @@ from mtdra.spec.ast import (
 )
 from mtdra.spec.gr1spec import GR1Spec, Variable
 
-BINOP_SYMBOLS = {BinOp.IFF: "<->", BinOp.IMPLIES: "->", BinOp.OR: "|", BinOp.AND: "&"}
-CMPOP_SYMBOLS = {CmpOp.EQ: "=", CmpOp.NE: "!=", CmpOp.LT: "<", CmpOp.LE: "<=", CmpOp.GT: ">",
-                 CmpOp.GE: ">="}
 SECTIONS = ("ENV_INIT", "SYS_INIT", "ENV_TRANS", "SYS_TRANS", "ENV_LIVENESS", "SYS_LIVENESS")
 
 
