@@ -19,7 +19,7 @@ from typing import Any
 
 import pytest
 from gen import gr1_specs
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 from exporters.slugs_names import bit_names, to_slugs
@@ -257,7 +257,8 @@ SLUGS = os.environ.get("SLUGS")
 
 @pytest.mark.skipif(SLUGS is None or shutil.which(SLUGS) is None,
                     reason="SLUGS does not name a Slugs binary (users build it themselves)")
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=int(os.environ.get("SLUGS_EXAMPLES", "60")), deadline=None,
+          suppress_health_check=[HealthCheck.too_slow])
 @given(data=st.data())
 def test_real_slugs_strategies_for_random_specs_are_verified(
     data: st.DataObject, tmp_path_factory: pytest.TempPathFactory
@@ -271,6 +272,7 @@ def test_real_slugs_strategies_for_random_specs_are_verified(
                           capture_output=True, text=True, timeout=60, check=False)
     realizable = "Specification is realizable" in done.stderr + done.stdout
     assert realizable == (synthesize(spec, semantics=Semantics.MEALY) is not None)
+    event("realizable" if realizable else "unrealizable")
     if realizable:
         result = check_strategy(from_slugs(json.loads(done.stdout), spec, "", None), spec)
         assert result.ok, result.report()
