@@ -27,7 +27,7 @@ class SynthOptions:
     init: InitMode = InitMode.FORALL_EXISTS
     backend: str = "cudd"
     reorder: bool = False
-    order: str = "index"
+    order: str = "related"
     output: str | None = None
     symbolic: str | None = None
     counterstrategy: str | None = None
@@ -56,12 +56,14 @@ def register(subparsers: Any) -> None:
                         help="BDD library (default: cudd)")
     parser.add_argument("--reorder", action="store_true",
                         help="enable dynamic variable reordering (off by default)")
-    parser.add_argument("--order", choices=["declaration", "index", "interleave"],
-                        default="index",
-                        help="BDD variable order: index (default) puts array elements with "
-                             "equal indices side by side; interleave also interleaves the digits "
-                             "of integers of equal width (much faster on one-defender grids, "
-                             "much slower with many such integers); declaration keeps the "
+    parser.add_argument("--order", choices=["related", "declaration", "index", "interleave"],
+                        default="related",
+                        help="BDD variable order: related (default) is the index order whose "
+                             "integers compared with each other in the spec (at most three "
+                             "together) have their digits interleaved; index puts array elements "
+                             "with equal indices side by side; interleave interleaves the digits "
+                             "of all integers of equal width (fast on one-defender grids, much "
+                             "slower with many such integers); declaration keeps the "
                              "declaration order")
     parser.add_argument("-v", "--verbose", action="store_true",
                         help="also print BDD sizes of every part and the losing play")

@@ -23,6 +23,7 @@ from collections import deque
 from collections.abc import Mapping
 
 from mtdra.gr1.solver import Solution, solve
+from mtdra.gr1.symbolic_strategy import strategy_relation
 from mtdra.spec.ast import Side
 from mtdra.spec.gr1spec import GR1Spec, InitMode, Kind, Semantics, Variable
 from mtdra.strategy import (
@@ -31,7 +32,7 @@ from mtdra.strategy import (
     StrategyTransition,
     StrategyVariable,
 )
-from mtdra.symbolic import Node, Valuation, VarTable
+from mtdra.symbolic import Manager, Node, Valuation, VarTable, node_count
 
 State = tuple[tuple[int, ...], int]
 """A strategy state: the values of all variables in spec order (booleans as 0/1) and memory."""
@@ -97,39 +98,15 @@ def _key(order: tuple[Variable, ...], values: Mapping[str, bool | int]) -> tuple
     return tuple(int(values[v.name]) for v in order)
 
 
-class _Chooser:
-    """The system's choice function of the module docstring, with per-(j, r, i) caches."""
-
-    def __init__(self, solution: Solution) -> None:
-        self.solution = solution
-        self.game = solution.game
-        self.table = solution.game.table
-        self._levels: dict[tuple[int, int, int], tuple[Node, Node, Node]] = {}
-        self._winning_next = self.table.prime(solution.winning)
-
-    def rank(self, state: Valuation, j: int) -> tuple[int, int]:
-        """The least ring r with state ∈ y[j][r] and the least i with state ∈ x[j][r][i]."""
-        m = self.game.manager
-        for r, ring in enumerate(self.solution.y[j]):
-            if self.table.restrict(ring, state) == m.true:
-                for i, x in enumerate(self.solution.x[j][r]):
-                    if self.table.restrict(x, state) == m.true:
-                        return r, i
-        raise RuntimeError(f"internal error: state {state} outside the rings of goal {j}")
-
-    def levels(self, j: int, r: int, i: int) -> tuple[Node, Node, Node]:
-        key = (j, r, i)
-        if key not in self._levels:
-            game, table, sol = self.game, self.table, self.solution
-            first = game.sys_goals[j] & self._winning_next
-            second = first | table.prime(sol.y[j][r - 1]) if r > 0 else first
-            third = second | (~game.env_goals[i] & table.prime(sol.x[j][r][i]))
-            self._levels[key] = (first, second, third)
-        return self._levels[key]
-
-
 def extract(solution: Solution) -> ExplicitStrategy:
     """The explicit strategy of a realizable, complete Solution (breadth-first, deterministic).
+
+    How: the strategy relation of ``mtdra.gr1.symbolic_strategy`` (for each goal j, every answer
+    of the first non-empty level) is narrowed to the smallest answer y' of each (s, x') (see
+    :func:`smallest_answers`) and split by whether the transition meets J_s^j; each state then
+    needs a cofactor or two and an enumeration of its few transitions, in place of a search per
+    legal x'. The result is the same as choosing per state and x' as the module docstring says
+    (under Moore the level, hence the smallest answer, does not depend on x').
 
     Raises ``ValueError`` if the solution is not realizable or was stopped early.
     """
@@ -137,10 +114,11 @@ def extract(solution: Solution) -> ExplicitStrategy:
         raise ValueError("extract needs a complete solution of a realizable spec")
     game, table = solution.game, solution.game.table
     m = game.manager
-    order, env_vars, sys_vars = game.spec.variables, game.env_vars, game.sys_vars
-    n_goals = len(game.sys_goals)
-    chooser = _Chooser(solution)
-    env_digits = game.digits(env_vars, True)
+    order, env_vars = game.spec.variables, game.env_vars
+    answers = _Answers(solution)
+    care = set(game.digits(env_vars, True)) | set(answers.sys_next)
+    env_decode = _Decoder(table, env_vars)
+    step_decode = _Decoder(table, order)
 
     ids: dict[State, int] = {}
     queue: deque[tuple[Valuation, int]] = deque()
@@ -159,41 +137,104 @@ def extract(solution: Solution) -> ExplicitStrategy:
     while queue:
         values, j = queue.popleft()
         source = ids[(_key(order, values), j)]
-        r, i = chooser.rank(values, j)
-        levels = [table.restrict(level, values) for level in chooser.levels(j, r, i)]
-        env_moves = table.restrict(game.env_trans, values)
-        sys_moves = table.restrict(game.sys_trans, values)
-        goal = table.restrict(game.sys_goals[j], values)
-        moore_answer: Valuation | None = None
-        if solution.semantics is Semantics.MOORE and env_moves != m.false:
-            moore_answer = _first_pick(
-                table,
-                [m.forall(env_digits, ~env_moves | (sys_moves & lv)) for lv in levels],
-                sys_vars,
-            )
-        for inputs in table.enumerate(env_moves, env_vars, primed=True):
-            if moore_answer is None:
-                answer_sets = [table.restrict(sys_moves & lv, inputs, True) for lv in levels]
-                answer = _first_pick(table, answer_sets, sys_vars)
-            else:
-                answer = moore_answer
-            step = {**inputs, **answer}
-            hit = table.restrict(goal, step, primed=True) == m.true
-            target = visit(_merge(order, step), (j + 1) % n_goals if hit else j)
+        steps: list[tuple[tuple[int, ...], Valuation, Valuation, int]] = []
+        for moves, memory in answers.moves(table.assignment(values), j):
+            for bits in m.pick_iter(moves, care_vars=care):
+                inputs = env_decode(bits)
+                steps.append((_key(env_vars, inputs), inputs, step_decode(bits), memory))
+        # Successors in ascending order of the inputs: the numbers of new states depend on the
+        # order in which they are first met.
+        steps.sort(key=lambda item: item[0])
+        for _, inputs, step, memory in steps:
+            target = visit(step, memory)
             transitions.append(
                 StrategyTransition(source, tuple(inputs[v.name] for v in env_vars), target)
             )
     return _explicit(solution, initial, states, transitions)
 
 
-def _first_pick(
-    table: VarTable, candidates: list[Node], sys_vars: tuple[Variable, ...]
-) -> Valuation:
-    for candidate in candidates:
-        answer = table.pick(candidate, sys_vars, primed=True)
-        if answer is not None:
-            return answer
-    raise RuntimeError("internal error: no winning answer from a winning state")
+GLOBAL_BUDGET = 2_000_000
+"""Narrow the strategy relation to the smallest answers for all states at once when its size
+times the number of system digits is at most this; else state by state (see ``_Answers``)."""
+
+
+class _Answers:
+    """The chosen transitions of one state, from the strategy relation.
+
+    Narrowing the whole relation to the smallest answers costs about one quantification over
+    the whole relation per system digit; narrowing the cofactor of one state costs the same on a
+    tiny BDD, but once per state. The first pays on large grids with few digits (tens of
+    thousands of states); the second when the relation is large and few states are reached,
+    as with the one-hot encoding (48 digits per vehicle).
+    """
+
+    def __init__(self, solution: Solution) -> None:
+        game, m = solution.game, solution.game.manager
+        self.manager = m
+        self.env_trans = game.env_trans
+        self.goals = game.sys_goals
+        self.sys_next = game.digits(game.sys_vars, True)
+        relations = strategy_relation(solution)
+        size = sum(node_count(r) for r in relations)
+        self.each_state = size * len(self.sys_next) > GLOBAL_BUDGET
+        self.relations: list[Node] = []
+        self.parts: list[tuple[Node, Node]] = []
+        if self.each_state:
+            self.relations = list(relations)
+            return
+        for j, relation in enumerate(relations):
+            chosen = smallest_answers(m, relation, self.sys_next)
+            # Every legal x' of every winning state must have an answer.
+            unanswered = solution.winning & game.env_trans & ~m.exist(self.sys_next, chosen)
+            if unanswered != m.false:
+                raise RuntimeError("internal error: no winning answer from a winning state")
+            self.parts.append((chosen & self.goals[j], chosen & ~self.goals[j]))
+
+    def moves(self, here: Mapping[str, bool], j: int) -> list[tuple[Node, int]]:
+        """The chosen transitions from the state ``here`` (its digits) with memory j, as
+        predicates of (x', y'), each with the memory after it: those that meet J_s^j, then the
+        others."""
+        m = self.manager
+        following = (j + 1) % len(self.goals)
+        if self.each_state:
+            chosen = smallest_answers(m, m.let(here, self.relations[j]), self.sys_next)
+            if m.exist(self.sys_next, chosen) != m.let(here, self.env_trans):
+                raise RuntimeError("internal error: no winning answer from a winning state")
+            goal = m.let(here, self.goals[j])
+            meet, miss = chosen & goal, chosen & ~goal
+        else:
+            meet, miss = (m.let(here, part) for part in self.parts[j])
+        return [(node, memory) for node, memory in ((meet, following), (miss, j))
+                if node != m.false]
+
+
+def smallest_answers(manager: Manager, relation: Node, sys_next: list[str]) -> Node:
+    """The part of ``relation`` (a predicate of s, x', y') that keeps, for each (s, x'), only
+    the smallest y': digits taken in the order of ``sys_next`` (spec order, most significant
+    first, so values ascending, false < true), each made 0 wherever some answer allows it."""
+    result = relation
+    for digit in sys_next:
+        low = manager.var(digit)
+        can_be_low = manager.exist(sys_next, result & ~low)
+        result &= ~(can_be_low & low)
+    return result
+
+
+class _Decoder:
+    """Values of next-step variables from a digit assignment (``pick_iter``'s dictionaries)."""
+
+    def __init__(self, table: VarTable, variables: tuple[Variable, ...]) -> None:
+        self._fields = [(v.name, v.is_bool, v.lo, table.digits(v.name, primed=True))
+                        for v in variables]
+
+    def __call__(self, bits: Mapping[str, bool]) -> Valuation:
+        values: Valuation = {}
+        for name, is_bool, lo, digits in self._fields:
+            code = 0
+            for digit in digits:
+                code = 2 * code + bits[digit]
+            values[name] = bool(code) if is_bool else lo + code
+        return values
 
 
 def _json_values(

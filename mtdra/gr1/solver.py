@@ -150,7 +150,7 @@ def solve(
     *,
     early_stop: bool = True,
     warm_start: bool = True,
-    order: str = "index",
+    order: str = "related",
     progress: Callable[[str], None] | None = None,
 ) -> Solution:
     """Solve the GR(1) game of ``spec`` under the given semantics and initial-condition mode.

@@ -15,6 +15,9 @@ first, and every BDD variable immediately followed by its next-step copy
 The alternative order ``"index"`` (see :func:`variable_order`) puts array elements with equal
 indices next to each other (``d[1][1], a[1][1], d[1][2], ...``), which keeps relations between
 arrays such as "some cell holds both players" linear instead of exponential.
+The order ``"related"`` (the default of ``build_game`` and ``mtdra synth``) is the index order in
+which the digits of integers compared with each other in the spec, at most three together,
+alternate (``d1r.4, ar.4, d1r.3, ar.3, …``; see ``mtdra.symbolic.order``).
 
 Valuations are ``dict[str, bool | int]`` from variable names to values (``bool`` for booleans,
 ``int`` for integers). "Smallest" means lexicographically smallest: variables in the order given
@@ -29,22 +32,25 @@ from collections.abc import Iterable, Iterator, Mapping, Sequence
 from mtdra.errors import InputError
 from mtdra.spec.gr1spec import Variable
 from mtdra.symbolic.manager import Manager, Node
+from mtdra.symbolic.order import width_groups
 
 Value = bool | int
 Valuation = dict[str, Value]
 
 PRIME = "'"
-ORDERS = ("declaration", "index", "interleave")
+ORDERS = ("related", "declaration", "index", "interleave")
 
 
 def variable_order(variables: Sequence[Variable], order: str = "declaration") -> list[Variable]:
     """The BDD declaration order of ``variables``: ``"declaration"`` keeps it; ``"index"``
     sorts by array indices (scalars first), ties in declaration order; ``"interleave"`` is the
     index order whose integer variables of equal width also have their digits interleaved
-    (``VarTable(interleave=True)``). Raises ``InputError`` for another name."""
+    (``VarTable(interleave=True)``); ``"related"`` is the index order whose integers compared
+    with each other in the spec have their digits interleaved (``mtdra.symbolic.order``, passed
+    as ``VarTable(groups=...)``). Raises ``InputError`` for another name."""
     if order == "declaration":
         return list(variables)
-    if order in ("index", "interleave"):
+    if order in ("index", "interleave", "related"):
         return [v for _, v in sorted(enumerate(variables),
                                      key=lambda item: (_indices(item[1].name), item[0]))]
     raise InputError(
@@ -58,26 +64,32 @@ def _indices(name: str) -> tuple[int, ...]:
 
 
 def _digit_order(digits: dict[str, tuple[str, ...]], variables: Sequence[Variable],
-                 interleave: bool) -> list[str]:
-    """The digits of ``variables`` in BDD order. With ``interleave``, integer variables of the
-    same width form one group, placed where its first member stands, whose digits alternate
-    most significant first (``x.2, y.2, x.1, y.1, …``), so that comparisons and sums between
-    them, such as the attacker's and the defender's rows, stay small."""
-    if not interleave:
-        return [d for v in variables for d in digits[v.name]]
-    groups: dict[int, list[Variable]] = {}
-    for v in variables:
-        if not v.is_bool:
-            groups.setdefault(v.bits, []).append(v)
+                 groups: Sequence[Sequence[str]]) -> list[str]:
+    """The digits of ``variables`` in BDD order. Each group of integer variables is placed
+    where its first member stands; its digits alternate by weight, most significant first
+    (``x.2, y.2, x.1, y.1, …``; a narrower member joins at its own top digit), so that
+    comparisons and sums between the members, such as the attacker's and the defender's rows,
+    stay small. Variables in no group keep their digits together."""
+    group_of: dict[str, int] = {}
+    for k, members in enumerate(groups):
+        for name in members:
+            group_of[name] = k
+    position = {v.name: k for k, v in enumerate(variables)}
     result: list[str] = []
     placed: set[int] = set()
     for v in variables:
-        if v.is_bool or len(groups[v.bits]) == 1:
+        group = group_of.get(v.name)
+        if group is None:
             result.extend(digits[v.name])
-        elif v.bits not in placed:
-            placed.add(v.bits)
-            for level in range(v.bits):
-                result.extend(digits[member.name][level] for member in groups[v.bits])
+        elif group not in placed:
+            placed.add(group)
+            members = sorted(groups[group], key=position.__getitem__)
+            width = max(len(digits[name]) for name in members)
+            for weight in reversed(range(width)):
+                for name in members:
+                    own = digits[name]
+                    if weight < len(own):
+                        result.append(own[len(own) - 1 - weight])
     return result
 
 
@@ -91,7 +103,9 @@ class VarTable:
     """The BDD variables of a list of specification variables, declared in a fresh manager.
 
     ``variables`` is the spec order (used for valuations); ``bdd_order`` (default: the same)
-    is the order in which digits are declared, each followed by its next-step copy. All
+    is the order in which digits are declared, each followed by its next-step copy. The digits
+    of each group of integer variables in ``groups`` are interleaved (see ``_digit_order``);
+    ``interleave`` makes the groups the integers of equal width instead. All
     methods that take a variable name raise ``KeyError`` for a name not in the table.
     """
 
@@ -101,6 +115,7 @@ class VarTable:
         variables: Sequence[Variable],
         bdd_order: Sequence[Variable] | None = None,
         interleave: bool = False,
+        groups: Sequence[Sequence[str]] = (),
     ) -> None:
         self.manager = manager
         self.variables: tuple[Variable, ...] = tuple(variables)
@@ -109,8 +124,10 @@ class VarTable:
         order: list[str] = []
         for variable in self.variables:
             self._digits[variable.name] = _digit_names(variable)
-        for digit in _digit_order(self._digits, self.variables if bdd_order is None
-                                  else bdd_order, interleave):
+        declared = self.variables if bdd_order is None else tuple(bdd_order)
+        if interleave:
+            groups = width_groups([(v.name, v.bits) for v in declared if not v.is_bool])
+        for digit in _digit_order(self._digits, declared, groups):
             order.extend((digit, digit + PRIME))
         manager.declare(*order)
         self.order: tuple[str, ...] = tuple(order)

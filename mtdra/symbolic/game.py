@@ -22,6 +22,7 @@ from mtdra.spec.gr1spec import GR1Spec, Variable
 from mtdra.symbolic.compiler import Compiler
 from mtdra.symbolic.encoding import VarTable, variable_order
 from mtdra.symbolic.manager import Manager, Node, make_manager
+from mtdra.symbolic.order import related_groups
 
 
 @dataclass(frozen=True)
@@ -69,7 +70,7 @@ class SymbolicGame:
 
 
 def build_game(
-    spec: GR1Spec, backend: str = "cudd", reorder: bool = False, order: str = "index"
+    spec: GR1Spec, backend: str = "cudd", reorder: bool = False, order: str = "related"
 ) -> SymbolicGame:
     """Encode ``spec`` in a fresh manager of ``backend`` (see ``make_manager``), declaring the
     BDD variables in the named ``order`` (see ``variable_order``).
@@ -79,7 +80,9 @@ def build_game(
     """
     bdd_order = variable_order(spec.variables, order)
     manager = make_manager(backend, reorder=reorder)
-    table = VarTable(manager, spec.variables, bdd_order, interleave=order == "interleave")
+    groups = related_groups(spec) if order == "related" else []
+    table = VarTable(manager, spec.variables, bdd_order, interleave=order == "interleave",
+                     groups=groups)
     compiler = Compiler(table)
 
     def conj(formulas: tuple[Expr, ...]) -> Node:
