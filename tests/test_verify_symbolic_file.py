@@ -175,3 +175,23 @@ def test_symbolic_strategies_of_random_specs_are_verified(
         return
     result = check_symbolic_strategy(meta_of(files[1]), str(files[0]), spec)
     assert result.ok, result.report()
+
+
+@pytest.mark.parametrize(("corrupt", "message"), [
+    (lambda lines: lines[:3] + lines[4:], "is used before it is defined"),
+    (lambda lines: [*lines[:1], '"level_of_var": {"zz": 0},', *lines[2:]],
+     "BDD variables the variables file does not list: zz"),
+    (lambda lines: ["{", "not json"], "not valid JSON"),
+])
+def test_a_damaged_bdd_file_is_an_input_error(
+    tmp_path: Path, corrupt: Callable[[list[str]], list[str]], message: str,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    files = dump(HUB, tmp_path)
+    assert files is not None
+    bdds = files[0]
+    bdds.write_text("\n".join(corrupt(bdds.read_text(encoding="utf-8").splitlines())) + "\n",
+                    encoding="utf-8")
+    assert main([str(bdds)]) == 2
+    err = capsys.readouterr().err
+    assert "error:" in err and message in err and "Traceback" not in err

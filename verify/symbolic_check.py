@@ -26,6 +26,7 @@ Integer terms are represented by the condition under which they take each value
 from __future__ import annotations
 
 import itertools
+import json
 import re
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -78,17 +79,22 @@ def own_digits(spec: GR1Spec) -> dict[str, Digits]:
     ``a[2][3]``), scalars first, each next digit beside its current one. Grids written with
     one proposition per cell need this; declaration order makes their relations explode."""
     result: dict[str, Digits] = {}
+    for v in spec.variables:
+        width = 1 if v.is_bool else max(1, (v.hi - v.lo).bit_length())
+        names = tuple(f"{v.name}#{k}" for k in reversed(range(width)))
+        result[v.name] = Digits(names, tuple(n + "'" for n in names))
+    return in_index_order(spec, result)
+
+
+def in_index_order(spec: GR1Spec, digits: Mapping[str, Digits]) -> dict[str, Digits]:
+    """``digits`` ordered as the BDD order wants them (see ``own_digits``)."""
     position = {v.name: k for k, v in enumerate(spec.variables)}
 
     def place(v: Variable) -> tuple[tuple[int, ...], int]:
         indices = tuple(int(i) for i in _INDICES.findall(v.name))
         return indices, position[v.name]
 
-    for v in sorted(spec.variables, key=place):
-        width = 1 if v.is_bool else max(1, (v.hi - v.lo).bit_length())
-        names = tuple(f"{v.name}#{k}" for k in reversed(range(width)))
-        result[v.name] = Digits(names, tuple(n + "'" for n in names))
-    return result
+    return {v.name: digits[v.name] for v in sorted(spec.variables, key=place)}
 
 
 _INDICES = re.compile(r"\[(-?[0-9]+)\]")
@@ -674,19 +680,14 @@ def product_of_symbolic(meta: Mapping[str, object], bdd_file: str, spec: GR1Spec
     init = _choice(InitMode, meta.get("init"), "init")
     if meta.get("encoding") != SYMBOLIC_ENCODING:
         raise InputError(f"encoding: expected {SYMBOLIC_ENCODING!r}")
-    digits = _read_digits(meta.get("variables"), spec)
+    digits = in_index_order(spec, _read_digits(meta.get("variables"), spec))
     goals = meta.get("goals")
     wanted = max(1, len(spec.parts_of(Side.GUARANTEE, Kind.LIVENESS)))
     if type(goals) is not int or goals != wanted:
         raise InputError(f"goals: expected {wanted} (the spec's system liveness parts), "
                          f"got {goals!r}")
     space = Space(spec, digits, max(1, (goals - 1).bit_length()), "@memory")
-    try:
-        roots = space.bdd.load(bdd_file)
-    except (OSError, ValueError, KeyError, AssertionError) as error:
-        raise InputError(f"cannot load the BDDs of {bdd_file}: {error}") from None
-    if not isinstance(roots, dict):
-        raise InputError(f"{bdd_file}: roots: expected named roots")
+    roots = load_dump(space, bdd_file)
     names = {"winning", *(f"strategy[{j}]" for j in range(goals)),
              *(f"goal[{j}]" for j in range(goals))}
     for name in sorted(names):
@@ -712,6 +713,64 @@ def product_of_symbolic(meta: Mapping[str, object], bdd_file: str, spec: GR1Spec
         starts = space.formula(part.formula, starts)
     initial = _initial(space, init, starts, roots["winning"])
     return Product(space, initial, relation, semantics, init, None)
+
+
+def load_dump(space: Space, bdd_file: str) -> dict[str, Function]:
+    """The named roots of a dd JSON dump, built in ``space``'s manager.
+
+    The file holds one entry per line: the levels of the variables, the roots, then the nodes
+    ``"k": [level, low, high]``, children before parents; ``"T"``/``"F"`` are the constants,
+    a negative number is a complemented edge and 1/-1 stand for true/false. (dd's own loader
+    reads the same format, but keeps its table on disk and is many times slower.)
+    """
+    try:
+        with open(bdd_file, encoding="utf-8") as stream:
+            lines = [line.rstrip().rstrip(",") for line in stream]
+        entries = [json.loads("{" + line + "}") for line in lines if line not in ("{", "}", "")]
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
+        raise InputError(f"cannot read the BDDs of {bdd_file}: {error}") from None
+    bdd = space.bdd
+    var_at_level: dict[int, str] = {}
+    roots: dict[str, object] = {}
+    built: dict[int, Function] = {}
+    known = set(space.state_names(False)) | set(space.state_names(True))
+
+    def ref(item: object) -> Function:
+        if item == "T":
+            return bdd.true
+        if item == "F":
+            return bdd.false
+        if type(item) is not int:
+            raise InputError(f"{bdd_file}: expected a node number, got {item!r}")
+        if abs(item) == 1:
+            return bdd.true if item == 1 else bdd.false
+        if abs(item) not in built:
+            raise InputError(f"{bdd_file}: node {abs(item)} is used before it is defined")
+        node = built[abs(item)]
+        return ~node if item < 0 else node
+
+    for entry in entries:
+        if "level_of_var" in entry:
+            levels = entry["level_of_var"]
+            stray = sorted(set(levels) - known)
+            if stray:
+                raise InputError(f"{bdd_file}: BDD variables the variables file does not "
+                                 f"list: {', '.join(stray)}")
+            var_at_level = {int(level): name for name, level in levels.items()}
+        elif "roots" in entry:
+            roots = entry["roots"]
+        else:
+            ((key, node),) = entry.items()
+            try:
+                level, low, high = node
+                name = var_at_level[level]
+            except (TypeError, ValueError, KeyError):
+                raise InputError(f"{bdd_file}: node {key}: expected [level, low, high] with "
+                                 "a known level") from None
+            built[int(key)] = bdd.ite(bdd.var(name), ref(high), ref(low))
+    if not isinstance(roots, dict):
+        raise InputError(f"{bdd_file}: roots: expected named roots")
+    return {name: ref(item) for name, item in roots.items()}
 
 
 def _initial(space: Space, init: InitMode, starts: Function, winning: Function) -> Function:
