@@ -31,10 +31,12 @@ def _round_trip(spec: GR1Spec, fmt: str) -> GR1Spec:
 def _same_game(a: GR1Spec, b: GR1Spec) -> None:
     # The imported spec declares the same variables in the same order, so its BDDs, built in
     # a manager of their own, must print as the same ITE expressions; compared within the
-    # domain (Slugs' bits may also hold values outside it, where the parts may differ).
+    # domain (Slugs' bits may also hold values outside it, where the parts may differ). The
+    # index order depends on the declarations only; the default order also reads the
+    # formulas, whose shape the round trip may change.
     texts = []
     for spec in (a, b):
-        game = build_game(spec, "autoref")
+        game = build_game(spec, "autoref", order="index")
         within = game.domain & game.table.domain(spec.variables, primed=True)
         parts = (game.env_init, game.sys_init, game.env_trans, game.sys_trans,
                  *game.env_goals, *game.sys_goals)
