@@ -113,12 +113,60 @@ class ExplicitStrategy:
         }
 
     def to_json(self) -> str:
-        """``strategy.json`` text: ``indent=1``, keys in order, trailing newline."""
-        return json.dumps(self.to_dict(), indent=1, sort_keys=False) + "\n"
+        """``strategy.json`` text: ``indent=1``, keys in order, trailing newline.
+
+        Byte for byte what ``json.dumps(self.to_dict(), indent=1)`` writes, but the states and
+        transitions (most of a large file) are laid out here: with ``indent`` set, the json
+        module falls back to its pure Python encoder, which took 9.8 s of a 64 x 64 grid's
+        synthesis (136,495 states) where this takes about 1 s.
+        """
+        names = [json.dumps(v.name) for v in self.variables]
+        env_names = [json.dumps(v.name) for v in self.env_variables]
+        states = [
+            f'  {{\n   "id": {s.id},\n   "values": {_object_at(names, s.values, 4)},\n'
+            f'   "memory": {s.memory}\n  }}'
+            for s in self.states
+        ]
+        transitions = [
+            f'  {{\n   "from": {t.source},\n   "inputs": {_object_at(env_names, t.inputs, 4)},\n'
+            f'   "to": {t.target}\n  }}'
+            for t in self.transitions
+        ]
+        head = self.to_dict()
+        del head["states"], head["transitions"]
+        fields = [f" {json.dumps(key)}: " + json.dumps(value, indent=1).replace("\n", "\n ")
+                  for key, value in head.items()]
+        fields.append(' "states": ' + _list_at(states))
+        fields.append(' "transitions": ' + _list_at(transitions))
+        return "{\n" + ",\n".join(fields) + "\n}\n"
 
     def write(self, path: str | os.PathLike[str]) -> None:
         """Write :meth:`to_json` to ``path`` atomically (a temporary file, then a rename)."""
         write_text_atomic(Path(path), self.to_json())
+
+
+def _object_at(keys: list[str], values: tuple[Value, ...], depth: int) -> str:
+    """A JSON object of (already quoted) keys and values as ``json.dumps(indent=1)`` writes it
+    at ``depth`` spaces of indentation."""
+    if not keys:
+        return "{}"
+    pad = " " * depth
+    items = ",\n".join(f"{pad}{key}: {_scalar(value)}"
+                       for key, value in zip(keys, values, strict=True))
+    return "{\n" + items + "\n" + " " * (depth - 1) + "}"
+
+
+def _list_at(items: list[str]) -> str:
+    """A top-level member's JSON array of rendered items, as ``json.dumps(indent=1)``."""
+    return "[\n" + ",\n".join(items) + "\n ]" if items else "[]"
+
+
+def _scalar(value: Value) -> str:
+    if value is True:
+        return "true"
+    if value is False:
+        return "false"
+    return str(int(value))
 
 
 def write_output(path: str | Path, text: str) -> None:

@@ -9,6 +9,8 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from gen import gr1_specs
+from hypothesis import HealthCheck, given, settings
 
 from mtdra.commands.synth import SynthOptions, synth
 from mtdra.gr1 import dump_symbolic, extract, solve, strategy_relation, synthesize
@@ -238,3 +240,12 @@ def test_synth_command_writes_only_what_applies(tmp_path: Path) -> None:
     assert "unrealizable" in log.getvalue() and "forever" in log.getvalue()
     assert synth(UNREALIZABLE, options, io.StringIO()) == 1
     assert counter.read_text() == first
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(spec=gr1_specs())
+def test_the_fast_layout_is_what_json_dumps_writes(spec: GR1Spec) -> None:
+    strategy = synthesize(spec)
+    if strategy is None:
+        return
+    assert strategy.to_json() == json.dumps(strategy.to_dict(), indent=1) + "\n"
