@@ -32,6 +32,7 @@ class SynthOptions:
     symbolic: str | None = None
     counterstrategy: str | None = None
     verbose: bool = False
+    exclusive: bool = True
 
 
 def register(subparsers: Any) -> None:
@@ -65,6 +66,9 @@ def register(subparsers: Any) -> None:
                              "of all integers of equal width (fast on one-defender grids, much "
                              "slower with many such integers); declaration keeps the "
                              "declaration order")
+    parser.add_argument("--no-exclusive", dest="exclusive", action="store_false",
+                        help="solve groups of mutually exclusive booleans (one proposition per "
+                             "cell) as written, instead of as one integer each")
     parser.add_argument("-v", "--verbose", action="store_true",
                         help="also print BDD sizes of every part and the losing play")
     parser.set_defaults(func=run)
@@ -85,6 +89,7 @@ def run(args: argparse.Namespace) -> int:
         symbolic=args.symbolic,
         counterstrategy=args.counterstrategy,
         verbose=args.verbose,
+        exclusive=args.exclusive,
     )
     return synth(spec, options, sys.stdout)
 
@@ -100,11 +105,20 @@ def synth(spec: GR1Spec, options: SynthOptions, out: TextIO) -> int:
     import time
 
     from mtdra.gr1 import counterstrategy, dump_symbolic, extract, solve
+    from mtdra.gr1.exclusive import compress, expand_counterstrategy, expand_strategy, find_groups
     from mtdra.strategy import write_text_atomic
 
     if options.output is not None and options.output == options.counterstrategy:
         raise InputError("-o and --counterstrategy name the same file")
-    solution = solve(spec, options.semantics, options.init, options.backend, options.reorder,
+    # Groups of exclusive booleans are solved as one integer each, and the strategy is
+    # written back in the spec's own variables. Not for --symbolic: its BDD file describes
+    # the encoding it was solved in, which must be the spec's own.
+    started = time.perf_counter()
+    groups = find_groups(spec, options.backend) if (
+        options.exclusive and options.symbolic is None) else ()
+    grouping = time.perf_counter() - started
+    solution = solve(compress(spec, groups) if groups else spec, options.semantics,
+                     options.init, options.backend, options.reorder,
                      early_stop=options.counterstrategy is None, order=options.order,
                      progress=_progress_line if options.verbose else None)
     stats = solution.stats
@@ -119,6 +133,9 @@ def synth(spec: GR1Spec, options: SynthOptions, out: TextIO) -> int:
     if options.verbose:
         for v in spec.variables:
             out.write(f"  {v.owner.value} {v.name} : {v.type_text()}\n")
+    if groups:
+        out.write("exclusive groups solved as integers: "
+                  + ", ".join(f"{g.name} ({g.size} booleans)" for g in groups) + "\n")
     nodes = stats.nodes
     out.write(f"BDD nodes: env_trans {nodes['env_trans']}, sys_trans {nodes['sys_trans']}, "
               f"winning {nodes['winning']}, manager {nodes['manager']}\n")
@@ -128,11 +145,13 @@ def synth(spec: GR1Spec, options: SynthOptions, out: TextIO) -> int:
     out.write(f"iterations: z {stats.z_iterations}, y {stats.y_iterations}, "
               f"x {stats.x_iterations}"
               f"{'' if solution.complete else ' (stopped early: initial condition lost)'}\n")
-    seconds = dict(stats.seconds)
+    seconds = ({"groups": grouping} if groups else {}) | dict(stats.seconds)
     if solution.realizable:
         if options.output is not None:
             started = time.perf_counter()
             strategy = extract(solution)
+            if groups:
+                strategy = expand_strategy(strategy, spec, groups)
             strategy.write(options.output)
             seconds["extract"] = time.perf_counter() - started
             out.write(f"strategy: {len(strategy.states)} states, "
@@ -145,6 +164,8 @@ def synth(spec: GR1Spec, options: SynthOptions, out: TextIO) -> int:
     elif options.counterstrategy is not None:
         started = time.perf_counter()
         counter = counterstrategy(solution)
+        if groups:
+            counter = expand_counterstrategy(counter, spec, groups)
         write_text_atomic(Path(options.counterstrategy), counter.to_json())
         seconds["counterstrategy"] = time.perf_counter() - started
         out.write(f"counterstrategy: {len(counter.steps)} states -> "
