@@ -548,6 +548,17 @@ HUB_TEXT = (Path(__file__).parent / "golden" / "hub.gr1").read_text(encoding="ut
 HUB = parse_spec(HUB_TEXT, "hub.gr1")
 
 
+def merge_memory(data: dict[str, Any]) -> None:
+    """Send every move (and start) to the state with the same values and the lowest memory."""
+    first: dict[tuple[Any, ...], int] = {}
+    for s in sorted(data["states"], key=lambda s: (s["memory"], s["id"])):
+        first.setdefault(tuple(sorted(s["values"].items())), s["id"])
+    values = {s["id"]: tuple(sorted(s["values"].items())) for s in data["states"]}
+    for t in data["transitions"]:
+        t["to"] = first[values[t["to"]]]
+    data["initial"] = sorted({first[values[i]] for i in data["initial"]})
+
+
 def test_breaking_the_memory_starves_a_goal() -> None:
     """In ``hub.gr1`` the system must visit y = 1 and y = 2 infinitely often, both through the
     hub y = 0: at the hub only the strategy's memory says which road to take. Merge the states
@@ -557,13 +568,7 @@ def test_breaking_the_memory_starves_a_goal() -> None:
     assert strategy is not None
     data = json.loads(strategy.to_json())
     assert check_strategy(data, HUB).ok
-    first: dict[tuple[Any, ...], int] = {}
-    for s in sorted(data["states"], key=lambda s: (s["memory"], s["id"])):
-        first.setdefault(tuple(sorted(s["values"].items())), s["id"])
-    values = {s["id"]: tuple(sorted(s["values"].items())) for s in data["states"]}
-    for t in data["transitions"]:
-        t["to"] = first[values[t["to"]]]
-    data["initial"] = sorted({first[values[i]] for i in data["initial"]})
+    merge_memory(data)
     cex = check_strategy(data, HUB).counterexample
     assert cex is not None and cex.kind is ViolationKind.LIVENESS
     assert cex.part in ("left", "right") and f"{cex.part} is never met" in cex.message

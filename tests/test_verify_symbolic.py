@@ -19,6 +19,7 @@ import pytest
 from gen import gr1_specs
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
+from test_verify_strategy import merge_memory
 
 from mtdra.gr1 import synthesize
 from mtdra.scenario.generate import generate_onehot
@@ -150,13 +151,7 @@ def test_breaking_the_memory_starves_a_goal_in_symbolic_mode() -> None:
     strategy = synthesize(spec)
     assert strategy is not None
     data = json.loads(strategy.to_json())
-    first: dict[tuple[Any, ...], int] = {}
-    for s in sorted(data["states"], key=lambda s: (s["memory"], s["id"])):
-        first.setdefault(tuple(sorted(s["values"].items())), s["id"])
-    values = {s["id"]: tuple(sorted(s["values"].items())) for s in data["states"]}
-    for t in data["transitions"]:
-        t["to"] = first[values[t["to"]]]
-    data["initial"] = sorted({first[values[i]] for i in data["initial"]})
+    merge_memory(data)
     result = assert_agree(data, spec)
     cex = result.counterexample
     assert cex is not None and cex.kind is ViolationKind.LIVENESS and cex.part in ("left",
