@@ -145,16 +145,14 @@ def load_strategy(
                 where, None)
         return load_strategy(meta_path, spec_path, slugs_init)
     if isinstance(data, dict) and data.get("format") == SYMBOLIC_FORMAT:
-        if spec_path is not None:
-            return data, _read_spec_file(spec_path)[0]
-        return data, _located(lambda: _embedded_spec(data, where), where)
+        return data, _located(lambda: _load_spec(data, spec_path, where), where)
     if is_slugs_strategy(data):
         if spec_path is None:
             raise InputError("a Slugs strategy holds no spec; pass --spec SPEC").located(
                 where, None)
-        spec, spec_text = _read_spec_file(spec_path)
+        spec = _read_spec_file(spec_path)
         data = _located(
-            lambda: from_slugs(data, spec, spec_text, str(spec_path), slugs_init), where)
+            lambda: from_slugs(data, spec, spec.source, str(spec_path), slugs_init), where)
         return data, spec
     spec = _located(lambda: _load_spec(data, spec_path, where), where)
     return data, spec
@@ -209,37 +207,31 @@ def verify_file(strategy_path: Path, spec_path: Path | None = None) -> CheckResu
     return _located(lambda: check_strategy(data, spec), str(strategy_path))
 
 
-def _embedded_spec(data: dict[str, object], where: str) -> GR1Spec:
-    from mtdra.spec import parse_spec
+def _read_spec_file(path: Path) -> GR1Spec:
+    # The parser comes from mtdra.spec, which knows nothing of the solver.
+    from mtdra.spec import load_spec
 
-    block = data.get("spec")
-    text = block.get("text") if isinstance(block, dict) else None
-    if not isinstance(text, str) or not text.strip():
-        raise InputError("spec.text: the strategy embeds no spec text; pass --spec SPEC")
-    filename = block.get("filename") if isinstance(block, dict) else None
-    return parse_spec(text, filename if isinstance(filename, str) else f"{where}:spec.text")
-
-
-def _read_spec_file(path: Path) -> tuple[GR1Spec, str]:
-    from mtdra.spec import parse_spec
-
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as error:
-        raise InputError(f"cannot read {path}: {error}") from None
-    return parse_spec(text, str(path)), text
+    return load_spec(path)
 
 
 def _load_spec(data: object, spec_path: Path | None, where: str) -> GR1Spec:
-    # The parser comes from mtdra.spec, which knows nothing of the solver.
-    from mtdra.spec import load_spec, parse_spec
+    """The spec given by ``--spec``, else the one the strategy file (ours, explicit or
+    symbolic) embeds."""
+    from mtdra.spec import parse_spec
 
     if spec_path is not None:
-        return load_spec(spec_path)
-    source = read_spec_source(data)
-    if not source.text.strip():
+        return _read_spec_file(spec_path)
+    if isinstance(data, dict) and data.get("format") == SYMBOLIC_FORMAT:
+        block = data.get("spec")
+        text = block.get("text") if isinstance(block, dict) else None
+        name = block.get("filename") if isinstance(block, dict) else None
+        filename = name if isinstance(name, str) else None
+    else:
+        source = read_spec_source(data)
+        text, filename = source.text, source.filename
+    if not isinstance(text, str) or not text.strip():
         raise InputError("spec.text: the strategy embeds no spec text; pass --spec SPEC")
-    return parse_spec(source.text, source.filename or f"{where}:spec.text")
+    return parse_spec(text, filename or f"{where}:spec.text")
 
 
 def main(argv: Sequence[str] | None = None) -> int:

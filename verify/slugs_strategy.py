@@ -33,7 +33,7 @@ from mtdra.errors import InputError
 from mtdra.spec.ast import Side
 from mtdra.spec.gr1spec import GR1Spec, InitMode, Kind, Semantics, Variable
 from verify.evaluate import Value, holds
-from verify.strategy_file import json_array, json_object, show_json
+from verify.strategy_file import json_array, json_object, show_json, variable_record
 
 
 def is_slugs_strategy(data: object) -> bool:
@@ -111,7 +111,7 @@ def from_slugs(
         "spec": {"name": spec.name, "filename": spec_filename, "text": spec_text},
         "semantics": Semantics.MEALY.value,
         "init": init.value,
-        "variables": [_describe(v) for v in spec.variables],
+        "variables": [variable_record(v) for v in spec.variables],
         "goals": [{"index": k, "name": p.name} for k, p in enumerate(goals)],
         "initial": initial,
         "states": [{"id": s, "values": states[s], "memory": ranks[s]} for s in sorted(states)],
@@ -163,19 +163,6 @@ def _decode(
                 f"{path}: {variable.name} = {value} outside {variable.lo}..{variable.hi}")
         values[variable.name] = value
     return values
-
-
-def _describe(variable: Variable) -> dict[str, object]:
-    entry: dict[str, object] = {
-        "name": variable.name,
-        "owner": variable.owner.value,
-        "type": "bool" if variable.is_bool else "int",
-        "auxiliary": variable.auxiliary,
-    }
-    if not variable.is_bool:
-        entry["lo"] = variable.lo
-        entry["hi"] = variable.hi
-    return entry
 
 
 def _node_id(data: object, path: str) -> int:

@@ -90,8 +90,8 @@ def read_strategy(data: object, spec: GR1Spec) -> StrategyFile:
     """Check ``data`` (parsed JSON) against the format and ``spec``; InputError if it fails."""
     source = read_spec_source(data)
     top = json_object(data, "")
-    semantics = _enum(Semantics, _field(top, "semantics", ""), "semantics")
-    init = _enum(InitMode, _field(top, "init", ""), "init")
+    semantics = json_choice(Semantics, _field(top, "semantics", ""), "semantics")
+    init = json_choice(InitMode, _field(top, "init", ""), "init")
     _check_variables(json_array(_field(top, "variables", ""), "variables"), spec)
     _check_goals(json_array(_field(top, "goals", ""), "goals"), spec)
     goal_count = max(1, len(spec.parts_of(Side.GUARANTEE, Kind.LIVENESS)))
@@ -111,22 +111,27 @@ def _check_variables(entries: Sequence[object], spec: GR1Spec) -> None:
     for k, (entry, variable) in enumerate(zip(entries, spec.variables, strict=True)):
         path = f"variables[{k}]"
         item = json_object(entry, path)
-        expected: dict[str, object] = {
-            "name": variable.name,
-            "owner": variable.owner.value,
-            "type": "bool" if variable.is_bool else "int",
-            "auxiliary": variable.auxiliary,
-        }
-        if not variable.is_bool:
-            expected["lo"] = variable.lo
-            expected["hi"] = variable.hi
-        for key, want in expected.items():
+        for key, want in variable_record(variable).items():
             got = _field(item, key, path)
             if got != want or type(got) is not type(want):
                 raise InputError(
                     f"{path}.{key}: {show_json(got)}, but the spec has {show_json(want)} "
                     f"(variable '{variable.name}')"
                 )
+
+
+def variable_record(variable: Variable) -> dict[str, object]:
+    """The ``variables`` entry of a strategy file for ``variable``."""
+    record: dict[str, object] = {
+        "name": variable.name,
+        "owner": variable.owner.value,
+        "type": "bool" if variable.is_bool else "int",
+        "auxiliary": variable.auxiliary,
+    }
+    if not variable.is_bool:
+        record["lo"] = variable.lo
+        record["hi"] = variable.hi
+    return record
 
 
 def _check_goals(entries: Sequence[object], spec: GR1Spec) -> None:
@@ -273,7 +278,8 @@ def _optional_string(item: Mapping[str, object], key: str, path: str) -> str | N
     return value
 
 
-def _enum(kind: type[_Choice], data: object, path: str) -> _Choice:
+def json_choice(kind: type[_Choice], data: object, path: str) -> _Choice:
+    """The member of the enum ``kind`` whose value ``data`` is; InputError at ``path``."""
     names = [member.value for member in kind]
     for member in kind:
         if data == member.value:

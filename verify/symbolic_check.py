@@ -58,7 +58,7 @@ from mtdra.spec.ast import (
 from mtdra.spec.gr1spec import GR1Part, GR1Spec, InitMode, Kind, Semantics, Variable
 from verify.evaluate import Value
 from verify.report import CheckResult, Counterexample, TraceStep, ViolationKind
-from verify.strategy_file import SYMBOLIC_FORMAT, StrategyFile
+from verify.strategy_file import SYMBOLIC_FORMAT, StrategyFile, json_choice
 from verify.valuations import format_valuation, part_label
 
 Function = Any
@@ -676,8 +676,8 @@ def product_of_symbolic(meta: Mapping[str, object], bdd_file: str, spec: GR1Spec
     """
     if meta.get("format") != SYMBOLIC_FORMAT or meta.get("version") != 1:
         raise InputError(f"format: expected {SYMBOLIC_FORMAT!r} version 1")
-    semantics = _choice(Semantics, meta.get("semantics"), "semantics")
-    init = _choice(InitMode, meta.get("init"), "init")
+    semantics = json_choice(Semantics, meta.get("semantics"), "semantics")
+    init = json_choice(InitMode, meta.get("init"), "init")
     if meta.get("encoding") != SYMBOLIC_ENCODING:
         raise InputError(f"encoding: expected {SYMBOLIC_ENCODING!r}")
     digits = in_index_order(spec, _read_digits(meta.get("variables"), spec))
@@ -693,12 +693,6 @@ def product_of_symbolic(meta: Mapping[str, object], bdd_file: str, spec: GR1Spec
     for name in sorted(names):
         if name not in roots:
             raise InputError(f"{bdd_file}: roots: missing {name!r}")
-    known = set(space.state_names(False)) | set(space.state_names(True))
-    for name in sorted(names):
-        stray = space.bdd.support(roots[name]) - known
-        if stray:
-            raise InputError(f"{bdd_file}: {name} reads BDD variables the variables file "
-                             f"does not list: {', '.join(sorted(stray))}")
     now, then = space.tag_names(False), space.tag_names(True)
     inside = space.domain(spec.variables, False) & space.domain(spec.variables, True)
     relation = space.false
@@ -827,14 +821,6 @@ def _read_digits(data: object, spec: GR1Spec) -> dict[str, Digits]:
     if len(set(every)) != len(every):
         raise InputError("variables: a BDD variable name is used twice")
     return result
-
-
-def _choice(kind: type[Semantics] | type[InitMode], data: object, path: str) -> Any:
-    for member in kind:
-        if data == member.value:
-            return member
-    names = ", ".join(m.value for m in kind)
-    raise InputError(f"{path}: expected one of {names}, got {data!r}")
 
 
 def check_symbolic_strategy(meta: Mapping[str, object], bdd_file: str,

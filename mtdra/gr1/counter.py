@@ -226,7 +226,7 @@ def counterstrategy(solution: Solution, max_states: int = 100_000) -> CounterStr
     inputs, starts = _initial(game, solution.init, rings.region)
     initial = tuple(dict.fromkeys(builder.visit(v, 0) for v in starts))
     builder.run()
-    play, loop = _play(builder.steps_list(), initial)
+    play, loop = losing_play(builder.steps_list(), initial)
     spec = game.spec
     return CounterStrategy(
         semantics=solution.semantics,
@@ -367,7 +367,10 @@ def _values(variables: Sequence[Variable], values: Mapping[str, Value]) -> tuple
     return tuple(bool(values[v.name]) if v.is_bool else int(values[v.name]) for v in variables)
 
 
-def _play(steps: list[CounterStep], initial: tuple[int, ...]) -> tuple[tuple[int, ...], int | None]:
+def losing_play(steps: Sequence[CounterStep], initial: Sequence[int]
+                ) -> tuple[tuple[int, ...], int | None]:
+    """The losing play: from the first initial state, always the first edge, until a dead end
+    or a repeated state (the lasso's loop start)."""
     if not initial:
         return (), None
     seen: dict[int, int] = {}

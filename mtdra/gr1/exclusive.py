@@ -74,7 +74,7 @@ from collections import deque
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 
-from mtdra.gr1.counter import CounterStep, CounterStrategy
+from mtdra.gr1.counter import CounterStep, CounterStrategy, losing_play
 from mtdra.gr1.extract import strategy_variable, synthesize
 from mtdra.spec.ast import (
     Arith,
@@ -456,7 +456,7 @@ def expand_counterstrategy(
 
     new_steps = tuple(renumbered(old, new) for old, new in numbering.items())
     initial = tuple(numbering[s] for s in starts)
-    play, loop_start = _play(new_steps, initial)
+    play, loop_start = losing_play(new_steps, initial)
     return CounterStrategy(
         semantics=counter.semantics,
         init=counter.init,
@@ -469,24 +469,6 @@ def expand_counterstrategy(
         play=play,
         loop_start=loop_start,
     )
-
-
-def _play(steps: Sequence[CounterStep], initial: Sequence[int]
-          ) -> tuple[tuple[int, ...], int | None]:
-    """The losing play: from the first initial state, always the first edge, until a dead end
-    or a repeated state (the lasso's loop start)."""
-    if not initial:
-        return (), None
-    seen: dict[int, int] = {}
-    play: list[int] = []
-    current = initial[0]
-    while current not in seen:
-        seen[current] = len(play)
-        play.append(current)
-        if not steps[current].edges:
-            return tuple(play), None
-        current = steps[current].edges[0][2]
-    return tuple(play), seen[current]
 
 
 # --- the whole pipeline ----------------------------------------------------------------------
