@@ -18,21 +18,21 @@ EXIT_OK = 0
 EXIT_NEGATIVE = 1
 EXIT_USAGE = 2
 
-# Each module named here has ``register(subparsers) -> None``, which adds its subcommand and sets
+# Each command's module has ``register(subparsers) -> None``, which adds the subcommand and sets
 # ``func`` (``args -> int``) as the parser default.
-COMMAND_MODULES = (
-    "mtdra.commands.check",
-    "mtdra.commands.demo",
-    "mtdra.commands.export",
-    "mtdra.commands.game",
-    "mtdra.commands.generate",
-    "mtdra.commands.importer",
-    "mtdra.commands.plot",
-    "mtdra.commands.reproduce",
-    "mtdra.commands.simulate",
-    "mtdra.commands.synth",
-    "verify.command",
-)
+COMMANDS = {
+    "check": "mtdra.commands.check",
+    "demo": "mtdra.commands.demo",
+    "export": "mtdra.commands.export",
+    "game": "mtdra.commands.game",
+    "generate": "mtdra.commands.generate",
+    "import": "mtdra.commands.importer",
+    "plot": "mtdra.commands.plot",
+    "reproduce": "mtdra.commands.reproduce",
+    "simulate": "mtdra.commands.simulate",
+    "synth": "mtdra.commands.synth",
+    "verify": "verify.command",
+}
 
 
 class _Parser(argparse.ArgumentParser):
@@ -42,11 +42,15 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(EXIT_USAGE)
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
+    """The parser of every command, or of the one ``argv`` starts with: registering a command
+    imports its module, and some import numpy, yaml or matplotlib, about 0.1 s each, which
+    ``mtdra synth SPEC`` does not need."""
     parser = _Parser(prog="mtdra", description=__doc__.splitlines()[0] if __doc__ else None)
     subparsers = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    for module_name in COMMAND_MODULES:
-        import_module(module_name).register(subparsers)
+    names = [argv[0]] if argv and argv[0] in COMMANDS else list(COMMANDS)
+    for name in names:
+        import_module(COMMANDS[name]).register(subparsers)
     return parser
 
 
@@ -62,7 +66,9 @@ def run(func: Callable[[argparse.Namespace], int], args: argparse.Namespace) -> 
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
+    if argv is None:
+        argv = sys.argv[1:]
+    parser = build_parser(argv)
     args = parser.parse_args(argv)
     return run(args.func, args)
 

@@ -122,3 +122,23 @@ def test_installed_console_script_if_present() -> None:
                             timeout=120, check=False)
     assert result.returncode == 0
     assert "parts: 10" in result.stdout
+
+
+def test_every_command_is_registered_under_its_own_name() -> None:
+    import argparse
+    import importlib
+
+    from mtdra.cli import COMMANDS, build_parser
+
+    for name, module in COMMANDS.items():
+        parser = argparse.ArgumentParser()
+        subparsers = parser.add_subparsers(dest="command")
+        importlib.import_module(module).register(subparsers)
+        assert list(subparsers.choices) == [name]
+    def choices(parser: argparse.ArgumentParser) -> list[str]:
+        action = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+        return list(action.choices)
+
+    assert choices(build_parser([])) == list(COMMANDS)
+    assert choices(build_parser(["bogus"])) == list(COMMANDS)
+    assert choices(build_parser(["synth", "x.gr1"])) == ["synth"]

@@ -411,3 +411,39 @@ def test_nested_reachability_with_a_conjunction_as_target() -> None:
         for k2 in range(3):
             now = {"p1": p1, "q": q, "p2": p2, "reach1_stage": 0}
             assert evaluate(safety, now, {"reach1_stage": k2}) == (k2 == met)
+
+
+def test_the_cached_parser_reads_as_the_freshly_built_one(tmp_path: Path) -> None:
+    from mtdra.spec import parser as parser_module
+
+    text = parser_module.resources.files("mtdra.grammar").joinpath("mtdra.lark").read_text(
+        encoding="utf-8")
+    path = str(tmp_path / "parser.lark")
+    fresh = parser_module.build_parser(text, None)
+    stored = parser_module.build_parser(text, path)  # builds and writes the cache
+    assert Path(path).stat().st_size > 0
+    loaded = parser_module.build_parser(text, path)  # reads it back
+    for spec_text in [*SMALL_SPECS, EXAMPLE_TEXT]:
+        tree = fresh.parse(spec_text)
+        assert stored.parse(spec_text) == tree
+        assert loaded.parse(spec_text) == tree
+    # A damaged cache file only costs a rebuild.
+    Path(path).write_bytes(b"not a parser")
+    assert parser_module.build_parser(text, path).parse(EXAMPLE_TEXT) == fresh.parse(EXAMPLE_TEXT)
+
+
+def test_the_cache_folder_follows_xdg_and_can_be_turned_off(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from mtdra.spec.parser import cache_file
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    monkeypatch.delenv("MTDRA_NO_CACHE", raising=False)
+    path = cache_file("grammar text")
+    assert path is not None and Path(path).parent == tmp_path / "mtdra"
+    assert cache_file("other text") != path
+    monkeypatch.setenv("MTDRA_NO_CACHE", "1")
+    assert cache_file("grammar text") is None
+    monkeypatch.delenv("MTDRA_NO_CACHE")
+    (tmp_path / "file").write_text("x")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "file"))
+    assert cache_file("grammar text") is None

@@ -1,5 +1,5 @@
 """``mtdra verify``: the verifier as a subcommand of ``mtdra`` (same arguments as
-``mtdra-verify``). The lead adds this module to ``mtdra.cli.COMMAND_MODULES``."""
+``mtdra-verify``). ``mtdra.cli.COMMANDS`` names this module."""
 
 from __future__ import annotations
 

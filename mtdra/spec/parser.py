@@ -7,8 +7,12 @@ of what the parser expected there.
 
 from __future__ import annotations
 
+import hashlib
+import os
+import sys
 from functools import cache
 from importlib import resources
+from pathlib import Path
 from typing import Any
 
 import lark
@@ -40,10 +44,34 @@ _CMPOPS = {op.value: op for op in ast.CmpOp}
 @cache
 def _parser() -> lark.Lark:
     text = resources.files("mtdra.grammar").joinpath("mtdra.lark").read_text(encoding="utf-8")
+    return build_parser(text, cache_file(text))
+
+
+def build_parser(text: str, cache_path: str | None) -> lark.Lark:
+    """The LALR parser of the grammar ``text``; with ``cache_path``, lark keeps the built
+    parser there and reuses it while the grammar, the options and lark's version are the same
+    (lark checks a hash of them). Building takes about 0.5 s, most of it lark's check that no
+    two terminals' patterns overlap (``strict``), which runs on a cache miss only."""
     # The basic lexer (not lark's default contextual one) keeps keywords reserved everywhere:
     # the contextual lexer would read ``forall`` as a name wherever a keyword cannot stand.
     return lark.Lark(text, parser="lalr", lexer="basic", strict=True, propagate_positions=True,
-                     maybe_placeholders=False)
+                     maybe_placeholders=False, cache=cache_path or False)
+
+
+def cache_file(text: str) -> str | None:
+    """Where the built parser of ``text`` is cached: ``$XDG_CACHE_HOME/mtdra`` (by default
+    ``~/.cache/mtdra``); None, for no cache, when that folder cannot be made or
+    ``MTDRA_NO_CACHE`` is set. A failed read or write of the file only costs the rebuild."""
+    if os.environ.get("MTDRA_NO_CACHE"):
+        return None
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    folder = Path(base) / "mtdra"
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return None
+    key = "\0".join((text, lark.__version__, sys.version)).encode("utf-8")
+    return str(folder / f"parser-{hashlib.sha256(key).hexdigest()[:20]}.lark")
 
 
 def _span_of(meta: Any) -> Span | None:
