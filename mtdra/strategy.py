@@ -18,6 +18,7 @@ from __future__ import annotations
 import json
 import os
 import tempfile
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -120,45 +121,64 @@ class ExplicitStrategy:
         module falls back to its pure Python encoder, which took 9.8 s of a 64 x 64 grid's
         synthesis (136,495 states) where this takes about 1 s.
         """
+        return "".join(self.json_chunks())
+
+    def json_chunks(self) -> Iterator[str]:
+        """:meth:`to_json` in pieces, so that a large file need not be held in memory whole."""
         names = [json.dumps(v.name) for v in self.variables]
         env_names = [json.dumps(v.name) for v in self.env_variables]
-        states = [
+        states = ",\n".join(
             f'  {{\n   "id": {s.id},\n   "values": {_object_at(names, s.values, 4)},\n'
             f'   "memory": {s.memory}\n  }}'
             for s in self.states
-        ]
-        transitions = [
+        )
+        transitions = ",\n".join(
             f'  {{\n   "from": {t.source},\n   "inputs": {_object_at(env_names, t.inputs, 4)},\n'
             f'   "to": {t.target}\n  }}'
             for t in self.transitions
-        ]
+        )
         head = self.to_dict()
         del head["states"], head["transitions"]
-        fields = [f" {json.dumps(key)}: " + json.dumps(value, indent=1).replace("\n", "\n ")
-                  for key, value in head.items()]
-        fields.append(' "states": ' + _list_at(states))
-        fields.append(' "transitions": ' + _list_at(transitions))
-        return "{\n" + ",\n".join(fields) + "\n}\n"
+        return json_chunks(head, [states] if states else [], [transitions] if transitions else [])
 
     def write(self, path: str | os.PathLike[str]) -> None:
         """Write :meth:`to_json` to ``path`` atomically (a temporary file, then a rename)."""
-        write_text_atomic(Path(path), self.to_json())
+        write_chunks_atomic(Path(path), self.json_chunks())
 
 
-def _object_at(keys: list[str], values: tuple[Value, ...], depth: int) -> str:
+def json_chunks(head: dict[str, Any], states: Iterable[str],
+                transitions: Iterable[str]) -> Iterator[str]:
+    """The text of a strategy file in pieces: ``head`` is its object without the states and
+    transitions, which come as blocks of items already laid out (at two spaces, joined by
+    ``",\n"``, no block empty), in order. Byte for byte ``json.dumps(indent=1)``."""
+    fields = [f" {json.dumps(key)}: " + json.dumps(value, indent=1).replace("\n", "\n ")
+              for key, value in head.items()]
+    yield "{\n" + ",\n".join(fields)
+    for name, blocks in (("states", states), ("transitions", transitions)):
+        opened = False
+        for block in blocks:
+            yield (",\n" if opened else f',\n "{name}": [\n') + block
+            opened = True
+        yield "\n ]" if opened else f',\n "{name}": []'
+    yield "\n}\n"
+
+
+def item_template(keys: list[str], depth: int) -> str:
+    """A JSON object of (already quoted) keys as :func:`_object_at` lays it out, with ``%s``
+    in place of each value (and any ``%`` of a key doubled)."""
+    return _object_at([key.replace("%", "%%") for key in keys], ("%s",) * len(keys), depth,
+                      raw=True)
+
+
+def _object_at(keys: list[str], values: tuple[Any, ...], depth: int, raw: bool = False) -> str:
     """A JSON object of (already quoted) keys and values as ``json.dumps(indent=1)`` writes it
-    at ``depth`` spaces of indentation."""
+    at ``depth`` spaces of indentation; with ``raw`` the values are text put in as they are."""
     if not keys:
         return "{}"
     pad = " " * depth
-    items = ",\n".join(f"{pad}{key}: {_scalar(value)}"
-                       for key, value in zip(keys, values, strict=True))
+    items = ",\n".join(f"{pad}{key}: {value if raw else _scalar(value)}"
+                        for key, value in zip(keys, values, strict=True))
     return "{\n" + items + "\n" + " " * (depth - 1) + "}"
-
-
-def _list_at(items: list[str]) -> str:
-    """A top-level member's JSON array of rendered items, as ``json.dumps(indent=1)``."""
-    return "[\n" + ",\n".join(items) + "\n ]" if items else "[]"
 
 
 def _scalar(value: Value) -> str:
@@ -181,11 +201,17 @@ def write_output(path: str | Path, text: str) -> None:
 
 def write_text_atomic(path: Path, text: str) -> None:
     """Write ``text`` to ``path`` so that readers see either the old file or the whole new one."""
+    write_chunks_atomic(path, [text])
+
+
+def write_chunks_atomic(path: Path, chunks: Iterable[str]) -> None:
+    """Write the concatenated ``chunks`` to ``path`` as :func:`write_text_atomic` does."""
     directory = path.parent if str(path.parent) else Path(".")
     handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", dir=directory)
     try:
         with os.fdopen(handle, "w", encoding="utf-8", newline="\n") as stream:
-            stream.write(text)
+            for chunk in chunks:
+                stream.write(chunk)
         os.chmod(temporary, 0o644)
         os.replace(temporary, path)
     except BaseException:

@@ -7,12 +7,12 @@ from __future__ import annotations
 import json
 from typing import Any
 
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from scenario_gen import scenarios
 
 from mtdra.gr1 import synthesize
 from mtdra.scenario.generate import generate_int, generate_onehot
-from mtdra.scenario.model import Cell, Scenario
+from mtdra.scenario.model import Capture, Cell, Scenario
 from mtdra.spec import parse_spec
 from verify.strategy_check import check_strategy
 
@@ -69,6 +69,9 @@ def _mapped(onehot: dict[str, Any], integer_text: str, scenario: Scenario) -> di
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(scenario=scenarios(max_rows=3, max_cols=3, max_targets=2))
 def test_onehot_strategies_are_integer_strategies(scenario: Scenario) -> None:
+    # The plain one-hot solve of two defenders with swap capture can take minutes even on
+    # 3 x 3 (tests/test_exclusive.py covers that case through the exclusive groups).
+    assume(len(scenario.defenders) == 1 or scenario.rules.capture is not Capture.SWAP)
     onehot = synthesize(parse_spec(generate_onehot(scenario)), semantics=scenario.semantics)
     integer_text = generate_int(scenario)
     if onehot is None:

@@ -1,9 +1,12 @@
-"""Explicit extraction: narrowing the strategy relation for all states at once and state by
-state give the same, byte-identical strategy file, under both semantics and backends."""
+"""Explicit extraction: the walk state by state, with the strategy relation narrowed for all
+states at once or state by state, and the extraction in bulk (``mtdra.gr1.bulk``, arrays
+written straight to the file) give the same, byte-identical strategy file, under both
+semantics, all initial modes and both backends."""
 
 from __future__ import annotations
 
 import importlib
+from pathlib import Path
 
 import pytest
 from gen import gr1_specs
@@ -11,6 +14,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from mtdra.gr1 import solve
+from mtdra.gr1.bulk import extract_table
 from mtdra.spec import parse_spec
 from mtdra.spec.gr1spec import InitMode, Semantics
 
@@ -40,8 +44,14 @@ def _both_ways(spec_text_or_spec: object, semantics: Semantics, init: InitMode,
     files = []
     for budget in (10**12, 0):  # all states at once, then state by state
         monkeypatch.setattr(extract_module, "GLOBAL_BUDGET", budget)
-        files.append(extract_module.extract(solution).to_json())
+        files.append(extract_module.walk(solution).to_json())
     assert files[0] == files[1]
+    monkeypatch.setattr(extract_module, "GLOBAL_BUDGET", 10**12)
+    table = extract_table(solution)
+    if table is not None:
+        assert "".join(table.json_chunks()) == files[0]
+        assert table.to_explicit() == extract_module.walk(solution)
+    assert extract_module.extract(solution).to_json() == files[0]
 
 
 @pytest.mark.parametrize("backend", ["cudd", "autoref"])
@@ -59,3 +69,25 @@ def test_both_ways_agree_on_random_specs(data: st.DataObject, semantics: Semanti
                                          init: InitMode, monkeypatch: pytest.MonkeyPatch) -> None:
     spec = data.draw(gr1_specs(moore=semantics is Semantics.MOORE), label="spec")
     _both_ways(spec, semantics, init, "cudd", monkeypatch)
+
+
+def test_the_bulk_file_is_written_in_pieces_the_same(tmp_path: Path,
+                                                    monkeypatch: pytest.MonkeyPatch) -> None:
+    import mtdra.gr1.bulk as bulk
+
+    solution = solve(parse_spec(EXAMPLE), Semantics.MEALY, InitMode.FORALL_FORALL, "cudd")
+    table = extract_table(solution)
+    assert table is not None and table.state_count > 3
+    monkeypatch.setattr(bulk, "CHUNK", 2)  # several pieces of states and of transitions
+    table.write(tmp_path / "s.json")
+    assert (tmp_path / "s.json").read_text(encoding="utf-8") == (
+        extract_module.walk(solution).to_json())
+
+
+def test_states_too_wide_to_pack_are_walked() -> None:
+    wide = "env e : 0..1\n" + "".join(f"sys s{k} : 0..3\n" for k in range(32)) + (
+        "guarantee G F s0 = e\n")
+    solution = solve(parse_spec(wide), Semantics.MEALY, InitMode.FORALL_EXISTS, "cudd")
+    assert solution.realizable
+    assert extract_table(solution) is None  # 65 bits of values
+    assert len(extract_module.extract(solution).states) > 0

@@ -105,6 +105,7 @@ def synth(spec: GR1Spec, options: SynthOptions, out: TextIO) -> int:
     import time
 
     from mtdra.gr1 import counterstrategy, dump_symbolic, extract, solve
+    from mtdra.gr1.bulk import extract_table
     from mtdra.gr1.exclusive import compress, expand_counterstrategy, expand_strategy, find_groups
     from mtdra.strategy import write_text_atomic
 
@@ -149,13 +150,21 @@ def synth(spec: GR1Spec, options: SynthOptions, out: TextIO) -> int:
     if solution.realizable:
         if options.output is not None:
             started = time.perf_counter()
-            strategy = extract(solution)
-            if groups:
-                strategy = expand_strategy(strategy, spec, groups)
-            strategy.write(options.output)
+            # In bulk, straight from arrays to the file, where that applies (not for groups,
+            # whose strategy is rewritten in the spec's own variables).
+            table = None if groups else extract_table(solution)
+            if table is not None:
+                table.write(options.output)
+                counts = table.state_count, table.transition_count
+            else:
+                strategy = extract(solution)
+                if groups:
+                    strategy = expand_strategy(strategy, spec, groups)
+                strategy.write(options.output)
+                counts = len(strategy.states), len(strategy.transitions)
             seconds["extract"] = time.perf_counter() - started
-            out.write(f"strategy: {len(strategy.states)} states, "
-                      f"{len(strategy.transitions)} transitions -> {options.output}\n")
+            out.write(f"strategy: {counts[0]} states, {counts[1]} transitions -> "
+                      f"{options.output}\n")
         if options.symbolic is not None:
             started = time.perf_counter()
             files = dump_symbolic(solution, options.symbolic)

@@ -99,7 +99,18 @@ def _key(order: tuple[Variable, ...], values: Mapping[str, bool | int]) -> tuple
 
 
 def extract(solution: Solution) -> ExplicitStrategy:
-    """The explicit strategy of a realizable, complete Solution (breadth-first, deterministic).
+    """The explicit strategy of a realizable, complete Solution (breadth-first, deterministic):
+    built in bulk by ``mtdra.gr1.bulk`` where that applies, else by :func:`walk`; the two give
+    the same strategy. Raises ``ValueError`` if the solution is not realizable or was stopped
+    early."""
+    from mtdra.gr1.bulk import extract_table
+
+    table = extract_table(solution)
+    return table.to_explicit() if table is not None else walk(solution)
+
+
+def walk(solution: Solution) -> ExplicitStrategy:
+    """The explicit strategy of a realizable, complete Solution, state by state.
 
     How: the strategy relation of ``mtdra.gr1.symbolic_strategy`` (for each goal j, every answer
     of the first non-empty level) is narrowed to the smallest answer y' of each (s, x') (see

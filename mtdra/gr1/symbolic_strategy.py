@@ -16,18 +16,34 @@ from __future__ import annotations
 import json
 import tempfile
 from pathlib import Path
+from collections.abc import Sequence
 from typing import Any
 
 from mtdra.gr1.solver import Solution
 from mtdra.spec.gr1spec import Semantics
 from mtdra.strategy import write_text_atomic
-from mtdra.symbolic import Node
+from mtdra.symbolic import Manager, Node
 
 
 def strategy_relation(solution: Solution) -> tuple[Node, ...]:
     """``relation[j]`` for each system goal j (see the module docstring).
 
     Raises ``ValueError`` unless the solution is complete and realizable.
+    """
+    m = solution.game.manager
+    return tuple(disjunction(m, pieces) for pieces in strategy_pieces(solution))
+
+
+def strategy_pieces(solution: Solution) -> tuple[tuple[Node, ...], ...]:
+    """``relation[j]`` of each goal j as pieces whose states (the s of the transitions) are
+    disjoint: one piece per ring and assumption, for the states that first enter the x
+    fixpoint of that ring and assumption.
+
+    Every level is built only for the states of its piece: such a state sits in a thin shell
+    of the winning region, and the BDDs restricted to it are small. Built over the whole
+    region and cut to the piece afterwards, as at first, the same relation of a 64 x 64 grid
+    took 10.7 s instead of 3.0 s. Raises ``ValueError`` unless the solution is complete and
+    realizable.
     """
     if not (solution.realizable and solution.complete):
         raise ValueError("a strategy needs a complete solution of a realizable spec")
@@ -36,49 +52,64 @@ def strategy_relation(solution: Solution) -> tuple[Node, ...]:
     sys_next = game.digits(game.sys_vars, True)
     mealy = solution.semantics is Semantics.MEALY
 
-    def answers(level: Node) -> Node:
+    def answers(here: Node, here_env: Node, level: Node) -> Node:
+        """The answers y' of ``level`` from the states ``here`` (``here_env`` = here ∧ ρe)."""
         if mealy:
             # Per (s, x'): the answers y' of the level.
-            return game.sys_trans & level
+            return here_env & game.sys_trans & level
         # Per s: the answers y' of the level good for every legal x'.
-        return m.forall(env_next, ~game.env_trans | (game.sys_trans & level))
+        return here & m.forall(env_next, ~here_env | (game.sys_trans & level))
 
     winning_next = table.prime(solution.winning)
-    relations: list[Node] = []
+    result: list[tuple[Node, ...]] = []
     for j, rings in enumerate(solution.y):
-        relation, covered = m.false, m.false
-        # The levels of the module docstring: the first does not depend on (r, i), the second
-        # only on r, so each is built once; a level equal to the one above adds nothing.
+        pieces: list[Node] = []
+        covered = m.false
+        # The levels of the module docstring: 1. reach the goal; 2. also a lower ring;
+        # 3. also stay in x, violating the assumption. Each includes the ones above it.
         first = game.sys_goals[j] & winning_next
-        first_options = answers(first)
-        first_exists = m.exist(sys_next, first_options)
+        # Level 1 does not depend on the ring: built once for all states. Under Mealy the
+        # answers of level 2 are those of level 1 and of the lower ring, so only the latter
+        # is built per piece.
+        first_all = game.sys_trans & first if mealy else answers(m.true, game.env_trans, first)
         lower_next = m.false
         for r in range(len(rings)):
-            if r > 0:
-                second = first | lower_next
-                second_options = answers(second)
-                second_exists = m.exist(sys_next, second_options)
-                second_allowed = first_options | (~first_exists & second_options)
-            else:
-                second, second_options, second_exists = first, first_options, first_exists
-                second_allowed = first_options
             for i, x in enumerate(solution.x[j][r]):
                 here = x & ~covered
                 covered |= here
                 if here == m.false:
                     continue
-                if game.env_goals[i] == m.true:
-                    allowed = second_allowed
+                here_env = here & game.env_trans
+                first_options = (here_env if mealy else here) & first_all
+                allowed = first_options
+                second = first | lower_next
+                if r > 0:
+                    second_options = (first_options | answers(here, here_env, lower_next)
+                                      if mealy else answers(here, here_env, second))
+                    allowed = first_options | (~m.exist(sys_next, first_options)
+                                               & second_options)
                 else:
-                    third_options = answers(second | (~game.env_goals[i] & table.prime(x)))
-                    allowed = second_allowed | (~second_exists & third_options)
-                if mealy:
-                    relation |= here & game.env_trans & allowed
-                else:
-                    relation |= here & game.env_trans & game.sys_trans & allowed
+                    second_options = first_options
+                if game.env_goals[i] != m.true:
+                    third_options = answers(here, here_env,
+                                            second | (~game.env_goals[i] & table.prime(x)))
+                    allowed |= ~m.exist(sys_next, second_options) & third_options
+                pieces.append(allowed if mealy else here_env & game.sys_trans & allowed)
             lower_next = table.prime(rings[r])
-        relations.append(relation)
-    return tuple(relations)
+        result.append(tuple(pieces))
+    return tuple(result)
+
+
+def disjunction(manager: Manager, nodes: Sequence[Node]) -> Node:
+    """The disjunction of ``nodes``, joined pairwise (cheaper than one by one into a BDD that
+    keeps growing)."""
+    layer = list(nodes)
+    if not layer:
+        return manager.false
+    while len(layer) > 1:
+        layer = [layer[k] | layer[k + 1] if k + 1 < len(layer) else layer[k]
+                 for k in range(0, len(layer), 2)]
+    return layer[0]
 
 
 def dump_symbolic(solution: Solution, path: str | Path) -> tuple[Path, Path]:

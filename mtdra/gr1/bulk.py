@@ -1,0 +1,364 @@
+"""Explicit strategy extraction in bulk, with numpy arrays in place of a walk state by state.
+
+``mtdra.gr1.extract.extract`` walks the strategy one state at a time: a cofactor or two and a
+``pick_iter`` per state, about 0.2 ms each, which was most of a large grid's synthesis time.
+:func:`extract_table` builds the same strategy in three bulk steps:
+
+1. the states the strategy reaches, for each goal memory, by a symbolic breadth-first search
+   over the chosen transitions (one relational product per memory and step);
+2. every chosen transition of those states at once: the BDD of (reached ∧ chosen) is copied
+   into arrays, and its satisfying assignments are expanded level by level, each carrying the
+   packed codes of its source state, its inputs and its target state;
+3. the numbering of the file's format (breadth first from the sorted initial states, the
+   successors of a state by ascending inputs), computed on those arrays one layer at a time.
+
+The result is byte for byte the strategy of the walk (``tests/test_extract.py``). It applies
+when ``_Answers`` narrows the relation for all states at once and a state's values and memory
+fit in 62 bits; :func:`extract_table` returns None otherwise, and the walk is used.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import numpy.typing as npt
+
+from mtdra.gr1.extract import _Answers, _explicit, initial_states
+from mtdra.gr1.solver import Solution
+from mtdra.spec.gr1spec import Variable
+from mtdra.strategy import (
+    ExplicitStrategy,
+    StrategyState,
+    StrategyTransition,
+    item_template,
+    json_chunks,
+    write_chunks_atomic,
+)
+from mtdra.symbolic import Manager, Node, and_exists
+
+Ints = npt.NDArray[np.int64]
+
+KEY_BITS = 62
+"""A state's packed values and memory must fit in this many bits (int64, kept non-negative)."""
+
+CHUNK = 50_000
+"""States or transitions laid out per piece of the written file."""
+
+
+@dataclass(frozen=True)
+class StrategyTable:
+    """An explicit strategy as arrays: ``values[k]`` the values of state k in spec order
+    (booleans as 0/1), ``memory[k]`` its memory; transition t goes from ``source[t]`` on the
+    inputs ``inputs[t]`` (environment variables in spec order) to ``target[t]``. ``header`` is
+    the strategy without states and transitions (its initial states included)."""
+
+    header: ExplicitStrategy
+    values: Ints
+    memory: Ints
+    source: Ints
+    inputs: Ints
+    target: Ints
+
+    @property
+    def state_count(self) -> int:
+        return len(self.memory)
+
+    @property
+    def transition_count(self) -> int:
+        return len(self.source)
+
+    def to_explicit(self) -> ExplicitStrategy:
+        """The same strategy as an ``ExplicitStrategy`` (one object per state and transition)."""
+        variables = self.header.variables
+        env = [k for k, v in enumerate(variables) if v.owner == "env"]
+        flags = [v.is_bool for v in variables]
+        states = tuple(
+            StrategyState(k, _typed(row, flags), memory)
+            for k, (row, memory) in enumerate(zip(self.values.tolist(), self.memory.tolist(),
+                                                  strict=True)))
+        env_flags = [flags[k] for k in env]
+        transitions = tuple(
+            StrategyTransition(source, _typed(row, env_flags), target)
+            for source, row, target in zip(self.source.tolist(), self.inputs.tolist(),
+                                           self.target.tolist(), strict=True))
+        h = self.header
+        return ExplicitStrategy(h.spec_name, h.spec_filename, h.spec_text, h.semantics, h.init,
+                                h.variables, h.goals, h.initial, states, transitions)
+
+    def json_chunks(self) -> Iterator[str]:
+        """``strategy.json`` in pieces, byte for byte ``self.to_explicit().to_json()``."""
+        head = self.header.to_dict()
+        del head["states"], head["transitions"]
+        variables = self.header.variables
+        env = [k for k, v in enumerate(variables) if v.owner == "env"]
+        names = [json.dumps(v.name) for v in variables]
+        state_item = ('  {\n   "id": %s,\n   "values": ' + item_template(names, 4)
+                      + ',\n   "memory": %s\n  }')
+        move_item = ('  {\n   "from": %s,\n   "inputs": '
+                     + item_template([names[k] for k in env], 4) + ',\n   "to": %s\n  }')
+        flags = [v.is_bool for v in variables]
+        ids = np.arange(self.state_count, dtype=np.int64)
+        states = _blocks(state_item, [ids, *self.values.T, self.memory],
+                         [False, *flags, False])
+        moves = _blocks(move_item, [self.source, *self.inputs.T, self.target],
+                        [False, *(flags[k] for k in env), False])
+        return json_chunks(head, states, moves)
+
+    def write(self, path: str | os.PathLike[str]) -> None:
+        """Write the strategy file to ``path`` atomically, a piece at a time."""
+        write_chunks_atomic(Path(path), self.json_chunks())
+
+
+def _typed(row: list[int], flags: list[bool]) -> tuple[bool | int, ...]:
+    return tuple(bool(value) if flag else value for value, flag in zip(row, flags, strict=True))
+
+
+def _blocks(template: str, columns: list[Ints], flags: list[bool]) -> Iterator[str]:
+    """The items of ``template`` filled from ``columns`` (booleans written true/false), joined
+    by ``",\\n"`` in blocks of at most CHUNK items."""
+    total = len(columns[0])
+    for start in range(0, total, CHUNK):
+        texts = [_texts(column[start:start + CHUNK], flag)
+                 for column, flag in zip(columns, flags, strict=True)]
+        yield ",\n".join(template % row for row in zip(*texts, strict=True))
+
+
+def _texts(column: Ints, is_bool: bool) -> list[str]:
+    if is_bool:
+        return np.where(column != 0, "true", "false").tolist()
+    return [str(value) for value in column.tolist()]
+
+
+@dataclass(frozen=True)
+class _Layout:
+    """Where each variable's code sits in a packed state key and in the packed inputs: the
+    first variable in spec order is the most significant, so packed inputs compare as the
+    file orders them; the memory sits above all values."""
+
+    variables: tuple[Variable, ...]
+    offsets: tuple[int, ...]
+    input_offsets: dict[int, int]
+    memory_offset: int
+
+    @staticmethod
+    def of(solution: Solution) -> _Layout | None:
+        variables = solution.game.spec.variables
+        widths = [len(solution.game.table.digits(v.name)) for v in variables]
+        offsets, total = [], 0
+        for width in reversed(widths):
+            offsets.append(total)
+            total += width
+        offsets.reverse()
+        env = [k for k, v in enumerate(variables) if v in solution.game.env_vars]
+        input_offsets, at = {}, 0
+        for k in reversed(env):
+            input_offsets[k] = at
+            at += widths[k]
+        goals = len(solution.game.sys_goals)
+        if total + (goals - 1).bit_length() > KEY_BITS:
+            return None
+        return _Layout(variables, tuple(offsets), input_offsets, total)
+
+    def digit_weights(self, solution: Solution) -> dict[str, tuple[int, int, int]]:
+        """For each BDD variable, what its value 1 adds to (source key, target key, inputs)."""
+        table = solution.game.table
+        weights: dict[str, tuple[int, int, int]] = {}
+        for k, variable in enumerate(self.variables):
+            for primed in (False, True):
+                digits = table.digits(variable.name, primed)
+                for position, digit in enumerate(digits):
+                    bit = len(digits) - 1 - position
+                    weight = 1 << (self.offsets[k] + bit)
+                    if not primed:
+                        weights[digit] = (weight, 0, 0)
+                    elif k in self.input_offsets:
+                        weights[digit] = (0, weight, 1 << (self.input_offsets[k] + bit))
+                    else:
+                        weights[digit] = (0, weight, 0)
+        return weights
+
+    def key(self, values: dict[str, bool | int], memory: int) -> int:
+        code = memory << self.memory_offset
+        for variable, offset in zip(self.variables, self.offsets, strict=True):
+            code |= (int(values[variable.name]) - variable.lo) << offset
+        return code
+
+    def decode(self, keys: Ints) -> tuple[Ints, Ints]:
+        """The values (one column per variable) and memories of packed state keys."""
+        columns = []
+        for variable, offset in zip(self.variables, self.offsets, strict=True):
+            mask = (1 << variable.bits) - 1
+            columns.append(((keys >> offset) & mask) + variable.lo)
+        values = np.stack(columns, axis=1) if columns else np.zeros((len(keys), 0), np.int64)
+        return values, keys >> self.memory_offset
+
+
+def extract_table(solution: Solution) -> StrategyTable | None:
+    """The explicit strategy of a realizable, complete Solution as arrays (see the module
+    docstring), or None where the bulk steps do not apply. Raises ``ValueError`` as
+    ``extract`` does."""
+    if not (solution.realizable and solution.complete):
+        raise ValueError("extract needs a complete solution of a realizable spec")
+    layout = _Layout.of(solution)
+    if layout is None:
+        return None
+    answers = _Answers(solution)
+    if answers.each_state:
+        return None
+    game, m = solution.game, solution.game.manager
+    goals = len(game.sys_goals)
+    starts = [layout.key(values, 0) for values in initial_states(solution)]
+    initial_cube = m.false
+    for values in initial_states(solution):
+        initial_cube |= game.table.cube(values)
+    reached = _reached(solution, answers.parts, initial_cube)
+    weights = layout.digit_weights(solution)
+    pieces = []
+    for j, (meet, miss) in enumerate(answers.parts):
+        for part, memory in ((meet, (j + 1) % goals), (miss, j)):
+            source, inputs, target = _assignments(m, reached[j] & part, weights)
+            pieces.append((source | (j << layout.memory_offset), inputs,
+                           target | (memory << layout.memory_offset)))
+    source = np.concatenate([p[0] for p in pieces])
+    inputs = np.concatenate([p[1] for p in pieces])
+    target = np.concatenate([p[2] for p in pieces])
+    state_keys, initial, source_ids, target_ids = _number(source, inputs, target, starts)
+    values, memory = layout.decode(state_keys)
+    env = [k for k, v in enumerate(game.spec.variables) if v in game.env_vars]
+    header = _explicit(solution, initial, [], [])
+    return StrategyTable(header, values, memory, source_ids, values[target_ids][:, env],
+                         target_ids)
+
+
+def _reached(solution: Solution, parts: list[tuple[Node, Node]], initial: Node) -> list[Node]:
+    """For each memory j, the states the strategy reaches with memory j (initially memory 0)."""
+    game, m = solution.game, solution.game.manager
+    goals = len(parts)
+    current = game.digits(game.spec.variables, False)
+    reached = [m.false] * goals
+    frontier = [m.false] * goals
+    reached[0] = frontier[0] = initial
+    while any(f != m.false for f in frontier):
+        found = [m.false] * goals
+        for j, (meet, miss) in enumerate(parts):
+            if frontier[j] == m.false:
+                continue
+            for part, memory in ((meet, (j + 1) % goals), (miss, j)):
+                found[memory] |= game.table.unprime(and_exists(m, frontier[j], part, current))
+        frontier = [found[k] & ~reached[k] for k in range(goals)]
+        reached = [reached[k] | frontier[k] for k in range(goals)]
+    return reached
+
+
+def _assignments(m: Manager, relation: Node, weights: dict[str, tuple[int, int, int]]
+                 ) -> tuple[Ints, Ints, Ints]:
+    """Every satisfying assignment of ``relation`` over the digits of ``weights``, as three
+    packed codes each (source key, inputs, target key), in no particular order."""
+    empty = np.zeros(0, np.int64)
+    if relation == m.false:
+        return empty, empty, empty
+    level, low, high, root = _arrays(m, relation)
+    edges = np.array([root], np.int64)
+    source, inputs, target = (np.zeros(1, np.int64) for _ in range(3))
+    for digit, (w_source, w_target, w_inputs) in sorted(
+            weights.items(), key=lambda item: m.level_of_var(item[0])):
+        at = m.level_of_var(digit)
+        nodes = edges >> 1
+        parity = edges & 1
+        tested = level[nodes] == at
+        zero = np.where(tested, low[nodes] ^ parity, edges)
+        one = np.where(tested, high[nodes] ^ parity, edges)
+        keep0, keep1 = zero != 1, one != 1  # edge 1 is the false constant
+        edges = np.concatenate([zero[keep0], one[keep1]])
+        source = np.concatenate([source[keep0], source[keep1] + w_source])
+        target = np.concatenate([target[keep0], target[keep1] + w_target])
+        inputs = np.concatenate([inputs[keep0], inputs[keep1] + w_inputs])
+    if np.any(edges != 0):
+        raise RuntimeError("internal error: the relation depends on a digit outside the game")
+    return source, inputs, target
+
+
+def _arrays(m: Manager, root: Node) -> tuple[Ints, Ints, Ints, int]:
+    """The BDD of ``root`` as arrays: node 0 is the true constant; node k > 0 tests the
+    variable at ``level[k]`` and has the child edges ``low[k]`` and ``high[k]``. An edge is
+    ``2 * node + c``, c = 1 where it complements; ``root`` is the root's edge."""
+    true = m.true
+    index = {int(true): 0}
+    levels, lows, highs = [-1], [0], [0]
+    children: list[tuple[Node, Node]] = [(true, true)]
+
+    def regular(u: Node) -> Node:
+        return ~u if u.negated else u
+
+    todo = [regular(root)]
+    while todo:
+        u = todo.pop()
+        if int(u) in index:
+            continue
+        index[int(u)] = len(levels)
+        levels.append(u.level)
+        pair = (u.low, u.high)
+        children.append(pair)
+        lows.append(0)
+        highs.append(0)
+        for child in pair:
+            child = regular(child)
+            if int(child) not in index:
+                todo.append(child)
+
+    def edge(u: Node) -> int:
+        return 2 * index[int(regular(u))] + int(bool(u.negated))
+
+    for k in range(1, len(levels)):
+        low_child, high_child = children[k]
+        lows[k], highs[k] = edge(low_child), edge(high_child)
+    return (np.array(levels, np.int64), np.array(lows, np.int64), np.array(highs, np.int64),
+            edge(root))
+
+
+def _number(source: Ints, inputs: Ints, target: Ints, starts: list[int]
+            ) -> tuple[Ints, tuple[int, ...], Ints, Ints]:
+    """The file's numbering of the transitions ``source -> target`` on ``inputs`` (packed
+    codes): breadth first from ``starts`` in their order, the transitions of a state by
+    ascending inputs, a new state numbered when first met. Returns the state keys by number,
+    the numbers of ``starts`` (each once), and the sources and targets of the transitions in
+    file order (by source, then inputs)."""
+    keys = np.unique(np.concatenate([source, target, np.array(starts, np.int64)]))
+    s_index = np.searchsorted(keys, source)
+    t_index = np.searchsorted(keys, target)
+    order = np.lexsort((inputs, s_index))
+    s_index, t_index = s_index[order], t_index[order]
+    bounds = np.searchsorted(s_index, np.arange(len(keys) + 1))
+    ids = np.full(len(keys), -1, np.int64)
+    frontier = _first_seen(np.searchsorted(keys, np.array(starts, np.int64)))
+    ids[frontier] = np.arange(len(frontier))
+    initial = tuple(range(len(frontier)))
+    count = len(frontier)
+    layers = []
+    while len(frontier):
+        begin, counts = bounds[frontier], bounds[frontier + 1] - bounds[frontier]
+        # The transitions of the frontier's states, state after state.
+        offsets = np.repeat(begin - np.cumsum(counts) + counts, counts) + np.arange(counts.sum())
+        layers.append(offsets)
+        successors = t_index[offsets]
+        fresh = _first_seen(successors[ids[successors] < 0])
+        ids[fresh] = np.arange(count, count + len(fresh))
+        count += len(fresh)
+        frontier = fresh
+    if count != len(keys):
+        raise RuntimeError("internal error: a reached state is not reached from the start")
+    edges = np.concatenate(layers) if layers else np.zeros(0, np.int64)
+    by_id = np.empty_like(ids)
+    by_id[ids] = np.arange(len(ids))
+    return keys[by_id], initial, ids[s_index[edges]], ids[t_index[edges]]
+
+
+def _first_seen(items: Ints) -> Ints:
+    """The distinct elements of ``items`` in the order of their first occurrence."""
+    distinct, first = np.unique(items, return_index=True)
+    return distinct[np.argsort(first)]
