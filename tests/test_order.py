@@ -28,7 +28,29 @@ def _scenario(capture: Capture, defenders: int, size: int = 3) -> Scenario:
 
 def test_rows_pair_with_rows_and_columns_with_columns() -> None:
     spec = parse_spec(generate(_scenario(Capture.SAME_CELL, 1)))
-    assert related_groups(spec) == [["d1r", "ar"], ["d1c", "ac"]]
+    assert related_groups(spec, max_zip=0) == [["d1r", "ar"], ["d1c", "ac"]]
+
+
+def test_rows_and_columns_compared_together_are_zipped() -> None:
+    # caught := ar = d1r & ac = d1c reads the rows group and the columns group together.
+    spec = parse_spec(generate(_scenario(Capture.SAME_CELL, 1)))
+    assert related_groups(spec) == [["d1r", "d1c", "ar", "ac"]]
+    # With two defenders the groups have three members each: too large to zip.
+    spec = parse_spec(generate(_scenario(Capture.SAME_CELL, 2)))
+    assert related_groups(spec) == [["d1r", "d2r", "ar"], ["d1c", "d2c", "ac"]]
+
+
+def test_groups_of_one_player_are_not_zipped() -> None:
+    spec = parse_spec("""
+env x : 0..7
+env y : 0..7
+env u : 0..7
+env v : 0..7
+sys a : 0..7
+guarantee G ((x = u & y = v) -> a' = a)
+guarantee G F a = 0
+""")
+    assert related_groups(spec) == [["x", "u"], ["y", "v"]]
 
 
 def test_groups_stay_small_with_swap_capture_and_two_defenders() -> None:

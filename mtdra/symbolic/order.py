@@ -12,20 +12,34 @@ differences) links the integer variables it reads; a variable and its next-step 
 one (they stand side by side in every order anyway). The links are counted; integers are then
 joined, the most frequent link first (ties in the order met), as long as the joined group has
 at most ``max_group`` members (default :data:`MAX_GROUP`). Booleans are never grouped.
+
+A second pass zips groups that a conjunction of comparisons reads together, such as the rows
+group and the columns group in ``ar = d1r & ac = d1c`` (the attacker stands on the defender's
+cell), when both groups mix the two players' integers and the zipped group has at most
+``max_zip`` members (default :data:`MAX_ZIP`). The distance between two vehicles couples their
+rows and columns, and the winning regions of these games follow it. Measured side by side
+(``mtdra synth``, solve): the 64 x 64 one-defender grid 7.5 s unzipped and 1.1 s zipped, the
+128 x 128 one 79 s and 4.4 s. Zipping groups of the second defender's own integers (current
+and previous cells, all the environment's) made swap capture with two defenders on 5 x 5 take
+138 s instead of 20 s, and a limit of 6 (three rows with three columns) 30 s instead of 20.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 
-from mtdra.spec.ast import Arith, Binary, Compare, Expr, Name, Next, Not
+from mtdra.spec.ast import Arith, Binary, BinOp, Compare, Expr, Name, Next, Not
 from mtdra.spec.gr1spec import GR1Spec
 
 MAX_GROUP = 3
 """The largest group of integers whose digits are interleaved (see the module docstring)."""
 
+MAX_ZIP = 4
+"""The largest group made by zipping two groups compared in one conjunction."""
 
-def related_groups(spec: GR1Spec, max_group: int = MAX_GROUP) -> list[list[str]]:
+
+def related_groups(spec: GR1Spec, max_group: int = MAX_GROUP,
+                   max_zip: int = MAX_ZIP) -> list[list[str]]:
     """Groups of at least two integer variables of ``spec`` to interleave, each in spec order,
     the groups ordered by their first member in spec order."""
     ints = [v.name for v in spec.variables if not v.is_bool]
@@ -46,11 +60,64 @@ def related_groups(spec: GR1Spec, max_group: int = MAX_GROUP) -> list[list[str]]
         if ra != rb and size[ra] + size[rb] <= max_group:
             parent[rb] = ra
             size[ra] += size[rb]
+    # Second pass: zip groups that mix both players' integers and that the spec compares
+    # together in one conjunction (see the module docstring).
+    owners = {v.name: v.owner for v in spec.variables}
+
+    def mixed(group: str) -> bool:
+        return len({owners[name] for name in ints if root(name) == group}) > 1
+
+    together = _count_conjunctions(_all_formulas(spec), set(ints), root)
+    for (a, b), _ in sorted(together.items(), key=lambda item: -item[1]):
+        ra, rb = root(a), root(b)
+        if ra != rb and size[ra] + size[rb] <= max_zip and mixed(ra) and mixed(rb):
+            parent[rb] = ra
+            size[ra] += size[rb]
     groups: dict[str, list[str]] = {}
     for name in ints:
         groups.setdefault(root(name), []).append(name)
     found = [members for members in groups.values() if len(members) > 1]
     return sorted(found, key=lambda members: position[members[0]])
+
+
+def _count_conjunctions(formulas: Iterable[Expr], ints: set[str],
+                        root: Callable[[str], str]) -> dict[tuple[str, str], int]:
+    """How many conjunctions of comparison atoms read each pair of groups (named by their
+    roots), such as ``ar = d1r & ac = d1c``."""
+    links: dict[tuple[str, str], int] = {}
+    seen: set[int] = set()
+    stack: list[Expr] = list(formulas)
+    while stack:
+        expr = stack.pop()
+        if id(expr) in seen:
+            continue
+        seen.add(id(expr))
+        if isinstance(expr, Binary) and expr.op is BinOp.AND:
+            conjuncts = _conjuncts(expr, seen)
+            roots: list[str] = []
+            for conjunct in conjuncts:
+                if isinstance(conjunct, Compare):
+                    for name in _reading_order(conjunct, ints):
+                        if root(name) not in roots:
+                            roots.append(root(name))
+                else:
+                    stack.append(conjunct)
+            for k, a in enumerate(roots):
+                for b in roots[k + 1:]:
+                    key = (a, b) if a < b else (b, a)
+                    links[key] = links.get(key, 0) + 1
+        elif isinstance(expr, Binary):
+            stack.extend((expr.right, expr.left))
+        elif isinstance(expr, Not | Next):
+            stack.append(expr.arg)
+    return links
+
+
+def _conjuncts(expr: Expr, seen: set[int]) -> list[Expr]:
+    if isinstance(expr, Binary) and expr.op is BinOp.AND:
+        seen.add(id(expr))
+        return _conjuncts(expr.left, seen) + _conjuncts(expr.right, seen)
+    return [expr]
 
 
 def _all_formulas(spec: GR1Spec) -> Iterable[Expr]:
