@@ -163,10 +163,10 @@ def json_chunks(head: dict[str, Any], states: Iterable[str],
     yield "\n}\n"
 
 
-def item_template(keys: list[str], depth: int) -> str:
-    """A JSON object of (already quoted) keys as :func:`_object_at` lays it out, with ``%s``
-    in place of each value (and any ``%`` of a key doubled)."""
-    return _object_at([key.replace("%", "%%") for key in keys], ("%s",) * len(keys), depth,
+def item_template(keys: list[str], placeholders: list[str], depth: int) -> str:
+    """A JSON object of (already quoted) keys as :func:`_object_at` lays it out, with the
+    ``%`` placeholders in place of the values (and any ``%`` of a key doubled)."""
+    return _object_at([key.replace("%", "%%") for key in keys], tuple(placeholders), depth,
                       raw=True)
 
 

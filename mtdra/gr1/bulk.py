@@ -97,11 +97,14 @@ class StrategyTable:
         variables = self.header.variables
         env = [k for k, v in enumerate(variables) if v.owner == "env"]
         names = [json.dumps(v.name) for v in variables]
-        state_item = ('  {\n   "id": %s,\n   "values": ' + item_template(names, 4)
-                      + ',\n   "memory": %s\n  }')
-        move_item = ('  {\n   "from": %s,\n   "inputs": '
-                     + item_template([names[k] for k in env], 4) + ',\n   "to": %s\n  }')
         flags = [v.is_bool for v in variables]
+        # Integers go in with %d, booleans as the words true and false with %s.
+        marks = ["%s" if flag else "%d" for flag in flags]
+        state_item = ('  {\n   "id": %d,\n   "values": ' + item_template(names, marks, 4)
+                      + ',\n   "memory": %d\n  }')
+        move_item = ('  {\n   "from": %d,\n   "inputs": '
+                     + item_template([names[k] for k in env], [marks[k] for k in env], 4)
+                     + ',\n   "to": %d\n  }')
         ids = np.arange(self.state_count, dtype=np.int64)
         states = _blocks(state_item, [ids, *self.values.T, self.memory],
                          [False, *flags, False])
@@ -119,19 +122,14 @@ def _typed(row: list[int], flags: list[bool]) -> tuple[bool | int, ...]:
 
 
 def _blocks(template: str, columns: list[Ints], flags: list[bool]) -> Iterator[str]:
-    """The items of ``template`` filled from ``columns`` (booleans written true/false), joined
-    by ``",\\n"`` in blocks of at most CHUNK items."""
+    """The items of ``template`` filled from ``columns`` (booleans as true/false), joined by
+    ``",\n"`` in blocks of at most CHUNK items."""
     total = len(columns[0])
     for start in range(0, total, CHUNK):
-        texts = [_texts(column[start:start + CHUNK], flag)
-                 for column, flag in zip(columns, flags, strict=True)]
-        yield ",\n".join(template % row for row in zip(*texts, strict=True))
-
-
-def _texts(column: Ints, is_bool: bool) -> list[str]:
-    if is_bool:
-        return np.where(column != 0, "true", "false").tolist()
-    return [str(value) for value in column.tolist()]
+        values = [np.where(column[start:start + CHUNK] != 0, "true", "false").tolist() if flag
+                  else column[start:start + CHUNK].tolist()
+                  for column, flag in zip(columns, flags, strict=True)]
+        yield ",\n".join(map(template.__mod__, zip(*values, strict=True)))
 
 
 @dataclass(frozen=True)
@@ -164,23 +162,25 @@ class _Layout:
             return None
         return _Layout(variables, tuple(offsets), input_offsets, total)
 
-    def digit_weights(self, solution: Solution) -> dict[str, tuple[int, int, int]]:
-        """For each BDD variable, what its value 1 adds to (source key, target key, inputs)."""
+    def digit_weights(self, solution: Solution) -> dict[str, tuple[int, int]]:
+        """For each BDD variable, what its value 1 adds to (source key, target key)."""
         table = solution.game.table
-        weights: dict[str, tuple[int, int, int]] = {}
+        weights: dict[str, tuple[int, int]] = {}
         for k, variable in enumerate(self.variables):
             for primed in (False, True):
                 digits = table.digits(variable.name, primed)
                 for position, digit in enumerate(digits):
-                    bit = len(digits) - 1 - position
-                    weight = 1 << (self.offsets[k] + bit)
-                    if not primed:
-                        weights[digit] = (weight, 0, 0)
-                    elif k in self.input_offsets:
-                        weights[digit] = (0, weight, 1 << (self.input_offsets[k] + bit))
-                    else:
-                        weights[digit] = (0, weight, 0)
+                    weight = 1 << (self.offsets[k] + len(digits) - 1 - position)
+                    weights[digit] = (0, weight) if primed else (weight, 0)
         return weights
+
+    def inputs(self, targets: Ints) -> Ints:
+        """The packed inputs of transitions from their target keys."""
+        packed = np.zeros(len(targets), np.int64)
+        for k, at in self.input_offsets.items():
+            mask = (1 << self.variables[k].bits) - 1
+            packed |= ((targets >> self.offsets[k]) & mask) << at
+        return packed
 
     def key(self, values: dict[str, bool | int], memory: int) -> int:
         code = memory << self.memory_offset
@@ -221,8 +221,8 @@ def extract_table(solution: Solution) -> StrategyTable | None:
     pieces = []
     for j, (meet, miss) in enumerate(answers.parts):
         for part, memory in ((meet, (j + 1) % goals), (miss, j)):
-            source, inputs, target = _assignments(m, reached[j] & part, weights)
-            pieces.append((source | (j << layout.memory_offset), inputs,
+            source, target = _assignments(m, reached[j] & part, weights)
+            pieces.append((source | (j << layout.memory_offset), layout.inputs(target),
                            target | (memory << layout.memory_offset)))
     source = np.concatenate([p[0] for p in pieces])
     inputs = np.concatenate([p[1] for p in pieces])
@@ -255,17 +255,17 @@ def _reached(solution: Solution, parts: list[tuple[Node, Node]], initial: Node) 
     return reached
 
 
-def _assignments(m: Manager, relation: Node, weights: dict[str, tuple[int, int, int]]
-                 ) -> tuple[Ints, Ints, Ints]:
-    """Every satisfying assignment of ``relation`` over the digits of ``weights``, as three
-    packed codes each (source key, inputs, target key), in no particular order."""
+def _assignments(m: Manager, relation: Node, weights: dict[str, tuple[int, int]]
+                 ) -> tuple[Ints, Ints]:
+    """Every satisfying assignment of ``relation`` over the digits of ``weights``, as two
+    packed codes each (source key, target key), in no particular order."""
     empty = np.zeros(0, np.int64)
     if relation == m.false:
-        return empty, empty, empty
+        return empty, empty
     level, low, high, root = _arrays(m, relation)
     edges = np.array([root], np.int64)
-    source, inputs, target = (np.zeros(1, np.int64) for _ in range(3))
-    for digit, (w_source, w_target, w_inputs) in sorted(
+    source, target = np.zeros(1, np.int64), np.zeros(1, np.int64)
+    for digit, (w_source, w_target) in sorted(
             weights.items(), key=lambda item: m.level_of_var(item[0])):
         at = m.level_of_var(digit)
         nodes = edges >> 1
@@ -277,10 +277,9 @@ def _assignments(m: Manager, relation: Node, weights: dict[str, tuple[int, int, 
         edges = np.concatenate([zero[keep0], one[keep1]])
         source = np.concatenate([source[keep0], source[keep1] + w_source])
         target = np.concatenate([target[keep0], target[keep1] + w_target])
-        inputs = np.concatenate([inputs[keep0], inputs[keep1] + w_inputs])
     if np.any(edges != 0):
         raise RuntimeError("internal error: the relation depends on a digit outside the game")
-    return source, inputs, target
+    return source, target
 
 
 def _arrays(m: Manager, root: Node) -> tuple[Ints, Ints, Ints, int]:
@@ -328,11 +327,23 @@ def _number(source: Ints, inputs: Ints, target: Ints, starts: list[int]
     ascending inputs, a new state numbered when first met. Returns the state keys by number,
     the numbers of ``starts`` (each once), and the sources and targets of the transitions in
     file order (by source, then inputs)."""
-    keys = np.unique(np.concatenate([source, target, np.array(starts, np.int64)]))
+    # Sort the transitions by (source, inputs): one sort of a combined code where it fits.
+    span = int(inputs.max()) + 1 if len(inputs) else 1
+    if len(source) and int(source.max()) < (1 << 62) // span:
+        order = np.argsort(source * span + inputs)
+    else:
+        order = np.lexsort((inputs, source))
+    source, target = source[order], target[order]
+    # The states are the sources, plus the targets without transitions (dead ends) and the
+    # starts; all sorted, so that a key's index is found by bisection.
+    firsts = np.flatnonzero(np.diff(source, prepend=-1)) if len(source) else source
+    keys = source[firsts]
+    others = np.concatenate([target, np.array(starts, np.int64)])
+    missing = others[~_members(others, keys)]
+    if len(missing):
+        keys = np.unique(np.concatenate([keys, missing]))
     s_index = np.searchsorted(keys, source)
     t_index = np.searchsorted(keys, target)
-    order = np.lexsort((inputs, s_index))
-    s_index, t_index = s_index[order], t_index[order]
     bounds = np.searchsorted(s_index, np.arange(len(keys) + 1))
     ids = np.full(len(keys), -1, np.int64)
     frontier = _first_seen(np.searchsorted(keys, np.array(starts, np.int64)))
@@ -356,6 +367,14 @@ def _number(source: Ints, inputs: Ints, target: Ints, starts: list[int]
     by_id = np.empty_like(ids)
     by_id[ids] = np.arange(len(ids))
     return keys[by_id], initial, ids[s_index[edges]], ids[t_index[edges]]
+
+
+def _members(items: Ints, sorted_keys: Ints) -> npt.NDArray[np.bool_]:
+    """Which of ``items`` are in ``sorted_keys``."""
+    if not len(sorted_keys):
+        return np.zeros(len(items), bool)
+    at = np.minimum(np.searchsorted(sorted_keys, items), len(sorted_keys) - 1)
+    return sorted_keys[at] == items
 
 
 def _first_seen(items: Ints) -> Ints:
