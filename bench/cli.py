@@ -161,7 +161,7 @@ def _standing_notes(tools: list[Tool], repeat: int) -> list[str]:
         "A run over the time limit is killed and shown as `> T s`; that tool's remaining "
         "repetitions, and its runs of the same phase on larger grids, are skipped (after a "
         "timeout of the verdict, also its strategy).",
-        "mtdra runs with its defaults (variable order `index`, no dynamic reordering); omega "
+        "mtdra runs with its defaults (variable order `related`, no dynamic reordering); omega "
         "and Slugs run with theirs (CUDD with dynamic reordering).",
     ]
     if "omega" in names:
