@@ -105,7 +105,6 @@ def synth(spec: GR1Spec, options: SynthOptions, out: TextIO) -> int:
     import time
 
     from mtdra.gr1 import counterstrategy, dump_symbolic, extract, solve
-    from mtdra.gr1.bulk import extract_table
     from mtdra.gr1.exclusive import compress, expand_counterstrategy, expand_strategy, find_groups
     from mtdra.strategy import write_text_atomic
 
@@ -150,6 +149,8 @@ def synth(spec: GR1Spec, options: SynthOptions, out: TextIO) -> int:
     if solution.realizable:
         if options.output is not None:
             started = time.perf_counter()
+            from mtdra.gr1.bulk import extract_table  # numpy, needed only here
+
             # In bulk, straight from arrays to the file, where that applies (not for groups,
             # whose strategy is rewritten in the spec's own variables).
             table = None if groups else extract_table(solution)

@@ -9,6 +9,7 @@ BDD nodes are typed as :data:`Node` (``Any``) because ``dd`` ships no type infor
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Sequence
 from typing import Any
 
@@ -31,10 +32,12 @@ def make_manager(backend: str = "cudd", *, reorder: bool = False) -> Manager:
     order holds and runs are reproducible). Raises ``InputError`` for an unknown backend name.
     """
     if backend == "cudd":
+        _import_dd()
         import dd.cudd
 
         manager = dd.cudd.BDD()
     elif backend == "autoref":
+        _import_dd()
         import dd.autoref
 
         manager = dd.autoref.BDD()
@@ -44,6 +47,22 @@ def make_manager(backend: str = "cudd", *, reorder: bool = False) -> Manager:
         )
     manager.configure(reordering=reorder)
     return manager
+
+
+def _import_dd() -> None:
+    """Import dd without networkx. dd imports networkx, when it is installed, only for its
+    own graph conversions, which mtdra does not use; that import is 80 ms of the 360 ms that
+    ``mtdra synth`` takes on a 16 x 16 grid. A module set to None in ``sys.modules`` makes
+    its import fail, so dd goes on without it; networkx is importable again afterwards (the
+    strategy plots use it)."""
+    if "dd" in sys.modules or "networkx" in sys.modules:
+        return
+    sys.modules["networkx"] = None  # type: ignore[assignment]
+    try:
+        import dd  # noqa: F401
+        import dd._utils  # noqa: F401
+    finally:
+        del sys.modules["networkx"]
 
 
 def and_exists(manager: Manager, u: Node, v: Node, qvars: Sequence[str]) -> Node:
