@@ -179,3 +179,27 @@ def test_omega_names_are_identifiers_and_distinct() -> None:
     assert names["d[1][2]"] == "d_1_2" and names["a[2]"] == "a_2" and names["x"] == "x"
     clash = parse_spec("sys a : 0..3\nsys a_0 : bool\nguarantee G F a_0\n", "clash.gr1")
     assert omega_names(clash) == {"a": "v0", "a_0": "v1"}
+
+
+def test_the_profile_tables_classify_each_sample() -> None:
+    from bench.profile import parse_raw, tables
+
+    raw = [
+        # solve, inside CUDD, under dd's and_exists
+        "main (mtdra/cli.py:73);solve (mtdra/gr1/solver.py:174);_Fixpoint.z_step (mtdra/gr1/"
+        "solver.py:229);cudd_and_exists (dd/cudd.pyx:3000);cuddBddAndAbstractRecur (dd/cudd.cpy"
+        "thon-311-x86_64-linux-gnu.so) 6",
+        # CUDD reading the clock counts as CUDD
+        "main (mtdra/cli.py:73);solve (mtdra/gr1/solver.py:174);__and__ (dd/cudd.pyx:10);"
+        "cuddUniqueInter (dd/cudd.cpython-311-x86_64-linux-gnu.so);times (libc.so.6) 2",
+        # writing the file: Python formatting, then the write system call
+        "main (mtdra/cli.py:73);StrategyTable.write (mtdra/gr1/bulk.py:115);_blocks (mtdra/gr1/"
+        "bulk.py:132) 1",
+        "main (mtdra/cli.py:73);StrategyTable.write (mtdra/gr1/bulk.py:115);write_chunks_atomic"
+        " (mtdra/strategy.py:210);write (libc.so.6) 1",
+    ]
+    text = tables(parse_raw(raw))
+    assert "| solve | 80.0% | 80.0% | 0.0% | 0.0% | 0.0% | 0.0% |" in text
+    assert "| write the file | 20.0% | 0.0% | 0.0% | 0.0% | 10.0% | 10.0% |" in text
+    assert "outside CUDD: 20.0%; in the Python interpreter: 10.0%" in text
+    assert "| cudd_and_exists | 60.0% |" in text and "| __and__ | 20.0% |" in text
