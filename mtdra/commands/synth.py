@@ -61,9 +61,11 @@ def register(subparsers: Any) -> None:
                         default="related",
                         help="BDD variable order: related (default) is the index order whose "
                              "integers compared with each other in the spec (at most three "
-                             "together) have their digits interleaved; index puts array elements "
-                             "with equal indices side by side; interleave interleaves the digits "
-                             "of all integers of equal width (fast on one-defender grids, much "
+                             "together, four when two such groups are compared in one "
+                             "conjunction) have their digits interleaved; index puts array "
+                             "elements with equal indices side by side; interleave interleaves "
+                             "the digits of all integers of equal width (fast on one-defender "
+                             "grids, much "
                              "slower with many such integers); declaration keeps the "
                              "declaration order")
     parser.add_argument("--no-exclusive", dest="exclusive", action="store_false",

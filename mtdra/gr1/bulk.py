@@ -228,11 +228,11 @@ def extract_table(solution: Solution) -> StrategyTable | None:
     inputs = np.concatenate([p[1] for p in pieces])
     target = np.concatenate([p[2] for p in pieces])
     state_keys, initial, source_ids, target_ids = _number(source, inputs, target, starts)
-    values, memory = layout.decode(state_keys)
+    state_values, state_memory = layout.decode(state_keys)
     env = [k for k, v in enumerate(game.spec.variables) if v in game.env_vars]
     header = _explicit(solution, initial, [], [])
-    return StrategyTable(header, values, memory, source_ids, values[target_ids][:, env],
-                         target_ids)
+    return StrategyTable(header, state_values, state_memory, source_ids,
+                         state_values[target_ids][:, env], target_ids)
 
 
 def _reached(solution: Solution, parts: list[tuple[Node, Node]], initial: Node) -> list[Node]:
@@ -374,7 +374,8 @@ def _members(items: Ints, sorted_keys: Ints) -> npt.NDArray[np.bool_]:
     if not len(sorted_keys):
         return np.zeros(len(items), bool)
     at = np.minimum(np.searchsorted(sorted_keys, items), len(sorted_keys) - 1)
-    return sorted_keys[at] == items
+    found: npt.NDArray[np.bool_] = sorted_keys[at] == items
+    return found
 
 
 def _first_seen(items: Ints) -> Ints:

@@ -59,7 +59,7 @@ def _import_dd() -> None:
         return
     sys.modules["networkx"] = None  # type: ignore[assignment]
     try:
-        import dd  # noqa: F401
+        import dd
         import dd._utils  # noqa: F401
     finally:
         del sys.modules["networkx"]
