@@ -72,10 +72,15 @@ class StrategyTable:
     def transition_count(self) -> int:
         return len(self.source)
 
+    @property
+    def env_columns(self) -> list[int]:
+        """The positions of the environment's variables among all variables."""
+        return [k for k, v in enumerate(self.header.variables) if v.owner == "env"]
+
     def to_explicit(self) -> ExplicitStrategy:
         """The same strategy as an ``ExplicitStrategy`` (one object per state and transition)."""
         variables = self.header.variables
-        env = [k for k, v in enumerate(variables) if v.owner == "env"]
+        env = self.env_columns
         flags = [v.is_bool for v in variables]
         states = tuple(
             StrategyState(k, _typed(row, flags), memory)
@@ -95,7 +100,7 @@ class StrategyTable:
         head = self.header.to_dict()
         del head["states"], head["transitions"]
         variables = self.header.variables
-        env = [k for k, v in enumerate(variables) if v.owner == "env"]
+        env = self.env_columns
         names = [json.dumps(v.name) for v in variables]
         flags = [v.is_bool for v in variables]
         # Integers go in with %d, booleans as the words true and false with %s.
@@ -212,9 +217,10 @@ def extract_table(solution: Solution) -> StrategyTable | None:
         return None
     game, m = solution.game, solution.game.manager
     goals = len(game.sys_goals)
-    starts = [layout.key(values, 0) for values in initial_states(solution)]
+    starts: list[int] = []
     initial_cube = m.false
     for values in initial_states(solution):
+        starts.append(layout.key(values, 0))
         initial_cube |= game.table.cube(values)
     reached = _reached(solution, answers.parts, initial_cube)
     weights = layout.digit_weights(solution)
@@ -229,10 +235,9 @@ def extract_table(solution: Solution) -> StrategyTable | None:
     target = np.concatenate([p[2] for p in pieces])
     state_keys, initial, source_ids, target_ids = _number(source, inputs, target, starts)
     state_values, state_memory = layout.decode(state_keys)
-    env = [k for k, v in enumerate(game.spec.variables) if v in game.env_vars]
     header = _explicit(solution, initial, [], [])
     return StrategyTable(header, state_values, state_memory, source_ids,
-                         state_values[target_ids][:, env], target_ids)
+                         state_values[target_ids][:, sorted(layout.input_offsets)], target_ids)
 
 
 def _reached(solution: Solution, parts: list[tuple[Node, Node]], initial: Node) -> list[Node]:

@@ -74,6 +74,8 @@ def strategy_pieces(solution: Solution) -> tuple[tuple[Node, ...], ...]:
         first_all = game.sys_trans & first if mealy else answers(m.true, game.env_trans, first)
         lower_next = m.false
         for r in range(len(rings)):
+            # The target of level 2, the same for every piece of the ring.
+            second = first | lower_next
             for i, x in enumerate(solution.x[j][r]):
                 here = x & ~covered
                 covered |= here
@@ -82,7 +84,6 @@ def strategy_pieces(solution: Solution) -> tuple[tuple[Node, ...], ...]:
                 here_env = here & game.env_trans
                 first_options = (here_env if mealy else here) & first_all
                 allowed = first_options
-                second = first | lower_next
                 if r > 0:
                     second_options = (first_options | answers(here, here_env, lower_next)
                                       if mealy else answers(here, here_env, second))

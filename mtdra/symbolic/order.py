@@ -54,12 +54,16 @@ def related_groups(spec: GR1Spec, max_group: int = MAX_GROUP,
             name = parent[name]
         return name
 
-    # Most frequent link first; ties in the order the links were met (dicts keep it).
-    for (a, b), _ in sorted(links.items(), key=lambda item: -item[1]):
-        ra, rb = root(a), root(b)
-        if ra != rb and size[ra] + size[rb] <= max_group:
-            parent[rb] = ra
-            size[ra] += size[rb]
+    def join(counts: dict[tuple[str, str], int], limit: int,
+             allowed: Callable[[str], bool] = lambda group: True) -> None:
+        # Most frequent link first; ties in the order the links were met (dicts keep it).
+        for (a, b), _ in sorted(counts.items(), key=lambda item: -item[1]):
+            ra, rb = root(a), root(b)
+            if ra != rb and size[ra] + size[rb] <= limit and allowed(ra) and allowed(rb):
+                parent[rb] = ra
+                size[ra] += size[rb]
+
+    join(links, max_group)
     # Second pass: zip groups that mix both players' integers and that the spec compares
     # together in one conjunction (see the module docstring).
     owners = {v.name: v.owner for v in spec.variables}
@@ -67,12 +71,7 @@ def related_groups(spec: GR1Spec, max_group: int = MAX_GROUP,
     def mixed(group: str) -> bool:
         return len({owners[name] for name in ints if root(name) == group}) > 1
 
-    together = _count_conjunctions(_all_formulas(spec), set(ints), root)
-    for (a, b), _ in sorted(together.items(), key=lambda item: -item[1]):
-        ra, rb = root(a), root(b)
-        if ra != rb and size[ra] + size[rb] <= max_zip and mixed(ra) and mixed(rb):
-            parent[rb] = ra
-            size[ra] += size[rb]
+    join(_count_conjunctions(_all_formulas(spec), set(ints), root), max_zip, mixed)
     groups: dict[str, list[str]] = {}
     for name in ints:
         groups.setdefault(root(name), []).append(name)
@@ -102,10 +101,7 @@ def _count_conjunctions(formulas: Iterable[Expr], ints: set[str],
                             roots.append(root(name))
                 else:
                     stack.append(conjunct)
-            for k, a in enumerate(roots):
-                for b in roots[k + 1:]:
-                    key = (a, b) if a < b else (b, a)
-                    links[key] = links.get(key, 0) + 1
+            _count_pairs(links, roots)
         elif isinstance(expr, Binary):
             stack.extend((expr.right, expr.left))
         elif isinstance(expr, Not | Next):
@@ -136,16 +132,20 @@ def _count_links(formulas: Iterable[Expr], ints: set[str]) -> dict[tuple[str, st
             continue
         seen.add(id(expr))
         if isinstance(expr, Compare):
-            names = _reading_order(expr, ints)
-            for k, a in enumerate(names):
-                for b in names[k + 1:]:
-                    key = (a, b) if a < b else (b, a)
-                    links[key] = links.get(key, 0) + 1
+            _count_pairs(links, _reading_order(expr, ints))
         elif isinstance(expr, Binary):
             stack.extend((expr.right, expr.left))
         elif isinstance(expr, Not | Next):
             stack.append(expr.arg)
     return links
+
+
+def _count_pairs(links: dict[tuple[str, str], int], names: list[str]) -> None:
+    """Count one link for each pair of ``names``."""
+    for k, a in enumerate(names):
+        for b in names[k + 1:]:
+            key = (a, b) if a < b else (b, a)
+            links[key] = links.get(key, 0) + 1
 
 
 def _reading_order(expr: Expr, ints: set[str]) -> list[str]:
