@@ -61,6 +61,7 @@ def strategy_pieces(solution: Solution) -> tuple[tuple[Node, ...], ...]:
         return here & m.forall(env_next, ~here_env | (game.sys_trans & level))
 
     winning_next = table.prime(solution.winning)
+    needs_second = not mealy or any(goal != m.true for goal in game.env_goals)
     result: list[tuple[Node, ...]] = []
     for j, rings in enumerate(solution.y):
         pieces: list[Node] = []
@@ -74,8 +75,9 @@ def strategy_pieces(solution: Solution) -> tuple[tuple[Node, ...], ...]:
         first_all = game.sys_trans & first if mealy else answers(m.true, game.env_trans, first)
         lower_next = m.false
         for r in range(len(rings)):
-            # The target of level 2, the same for every piece of the ring.
-            second = first | lower_next
+            # The target of level 2, the same for every piece of the ring; Mealy games without
+            # assumptions to violate never need it whole.
+            second = first | lower_next if needs_second else None
             for i, x in enumerate(solution.x[j][r]):
                 here = x & ~covered
                 covered |= here
