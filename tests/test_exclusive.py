@@ -28,9 +28,9 @@ from mtdra.gr1.exclusive import (
 )
 from mtdra.scenario.generate import generate_onehot
 from mtdra.scenario.model import Capture, Rules, Scenario, load_scenario
-from mtdra.spec import parse_spec
+from mtdra.spec import parse_spec, print_expr
 from mtdra.spec.ast import Owner
-from mtdra.spec.gr1spec import GR1Spec, InitMode, Semantics, Variable
+from mtdra.spec.gr1spec import GR1Spec, InitMode, Kind, Semantics, Variable
 from mtdra.strategy import ExplicitStrategy
 from verify.objective import check_objective
 from verify.strategy_check import check_strategy
@@ -112,6 +112,34 @@ INIT_ONE = "x[1] & !x[2] & !x[3] & !x[4]"
 def test_groups_are_found_only_when_proved(text: str, found: bool) -> None:
     spec = parse_spec(HEADER + text)
     assert _summary(find_groups(spec)) == ([("x", Owner.SYS, 4)] if found else [])
+
+
+def test_singularity_constraints_become_true_and_nothing_else() -> None:
+    # The exactly-one conjunct says no more than the integer's domain; "x[1]' | x[2]'" and
+    # the rule that reads e say more, and stay.
+    spec = parse_spec(HEADER + f"guarantee {INIT_ONE}\nguarantee {EXACTLY_ONE}\n"
+                      "guarantee G (x[1]' | x[2]')\nguarantee G (e -> x[1]')\n")
+    (group,) = find_groups(spec)
+    assert group.implied == (spec.parts[1].formula,)
+    compressed = compress(spec, (group,))
+    safety = [print_expr(p.formula) for p in compressed.parts if p.kind is Kind.SAFETY]
+    assert safety == ["true", "X (x = 3) | X (x = 2)", "e -> X (x = 3)"]
+    # Same game: the winning region of the compressed spec, with and without the rewrite.
+    kept = compress(spec, (dataclasses.replace(group, implied=()),))
+    assert solve(compressed).realizable == solve(kept).realizable
+    first, second = synthesize(compressed), synthesize(kept)
+    assert first is not None and second is not None
+    assert first.to_json() == second.to_json()
+
+
+def test_paper_example_singularity_constraints_are_implied(
+    paper: tuple[Scenario, GR1Spec]
+) -> None:
+    _, spec = paper
+    d, a = find_groups(spec)
+    sing = {p.name: p.formula for p in spec.parts if p.kind is Kind.SAFETY}
+    assert [c is sing["phi_d_sing"] for c in d.implied] == [True]
+    assert [c is sing["phi_a_sing"] for c in a.implied] == [True]
 
 
 def test_sys_group_may_get_its_init_from_the_environment() -> None:

@@ -72,7 +72,7 @@ from __future__ import annotations
 import re
 from collections import deque
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from mtdra.gr1.counter import CounterStep, CounterStrategy, losing_play
 from mtdra.gr1.extract import strategy_variable, synthesize
@@ -113,6 +113,9 @@ class ExclusiveGroup:
     name: str
     owner: Owner
     members: tuple[str, ...]
+    implied: tuple[Expr, ...] = field(default=(), compare=False, repr=False)
+    """The safety conjuncts, among those of (a), that exactly-one alone implies (the
+    singularity constraints themselves): :func:`compress` writes them as ``true``."""
 
     @property
     def size(self) -> int:
@@ -144,25 +147,27 @@ def find_groups(spec: GR1Spec, backend: str = "cudd") -> tuple[ExclusiveGroup, .
         theta_e &= table.domain(spec.variables)
         theta_joint &= table.domain(spec.variables)
     conjuncts = {
-        owner: [(c, _support(c)) for f in spec.formulas(side, Kind.SAFETY)
+        owner: [(c, _next_support(c)) for f in spec.formulas(side, Kind.SAFETY)
                 for c in _conjuncts(f)]
         for owner, side in ((Owner.ENV, Side.ASSUME), (Owner.SYS, Side.GUARANTEE))
     }
     taken = {v.name for v in spec.variables}
     found: list[ExclusiveGroup] = []
     for owner, base, members in candidates:
-        next_copies = {(name, True) for name in members}
+        reading = [(conjunct, compiler.formula(conjunct)) for conjunct, support in conjuncts[owner]
+                   if support and support <= set(members)]
         forced = m.true
-        for conjunct, support in conjuncts[owner]:
-            if support and support <= next_copies:
-                forced &= compiler.formula(conjunct)
+        for _, node in reading:
+            forced &= node
+        one_next = _exactly_one(table, members, primed=True)
         init = theta_e if owner is Owner.ENV else theta_joint
-        if not (_implies(m, forced, _exactly_one(table, members, primed=True))
+        if not (_implies(m, forced, one_next)
                 and _implies(m, init, _exactly_one(table, members, primed=False))):
             continue
         name = _free_name(base, taken)
         taken.add(name)
-        found.append(ExclusiveGroup(name, owner, tuple(reversed(members))))
+        implied = tuple(conjunct for conjunct, node in reading if _implies(m, one_next, node))
+        found.append(ExclusiveGroup(name, owner, tuple(reversed(members)), implied))
     return tuple(found)
 
 
@@ -228,29 +233,31 @@ def _conjuncts(formula: Expr) -> list[Expr]:
     return result
 
 
-def _support(formula: Expr) -> frozenset[tuple[str, bool]]:
-    """The variables a core formula reads, each with whether it is read as a next value."""
-    found: set[tuple[str, bool]] = set()
-    seen: set[tuple[int, bool]] = set()
+def _next_support(formula: Expr) -> frozenset[str] | None:
+    """The variables a core formula reads as next values; None as soon as it reads a current
+    value (no such conjunct is used in condition (a), and the large rules of the one-hot spec
+    read ``over`` first)."""
+    found: set[str] = set()
+    seen: tuple[set[int], set[int]] = (set(), set())  # nodes visited as current, as next
     stack: list[tuple[Expr, bool]] = [(formula, False)]
     while stack:
         expr, primed = stack.pop()
-        if (id(expr), primed) in seen:
+        visited = seen[primed]
+        if id(expr) in visited:
             continue
-        seen.add((id(expr), primed))
-        match expr:
-            case Name(name=name):
-                found.add((name, primed))
-            case Next(arg=arg):
-                stack.append((arg, True))
-            case Not(arg=arg):
-                stack.append((arg, primed))
-            case Binary(left=left, right=right) | Compare(left=left, right=right) | Arith(
-                left=left, right=right
-            ):
-                stack.extend(((left, primed), (right, primed)))
-            case _:
-                pass
+        visited.add(id(expr))
+        if isinstance(expr, Name):
+            if not primed:
+                return None
+            found.add(expr.name)
+        elif isinstance(expr, Next):
+            stack.append((expr.arg, True))
+        elif isinstance(expr, Not):
+            stack.append((expr.arg, primed))
+        elif isinstance(expr, Binary | Compare | Arith):
+            # Right below left, so that the left operand is read first.
+            stack.append((expr.right, primed))
+            stack.append((expr.left, primed))
     return frozenset(found)
 
 
@@ -263,7 +270,9 @@ def compress(spec: GR1Spec, groups: Sequence[ExclusiveGroup]) -> GR1Spec:
     ``Next``) replaced by ``group.name = group.code(member)``. Parts keep their side, kind,
     name, span and note, and the spec its name, source and file name, so that messages about
     the compressed spec point at the user's text. Shared subformulas stay shared (the BDD
-    compiler caches by node)."""
+    compiler caches by node). The conjuncts in ``group.implied`` become ``true``: the integer's
+    domain says exactly one member is true, and they say no more (their BDD would be the
+    domain's again, at the cost of compiling one term per cell)."""
     if not groups:
         return spec
     replacement: dict[str, Expr] = {}
@@ -281,6 +290,9 @@ def compress(spec: GR1Spec, groups: Sequence[ExclusiveGroup]) -> GR1Spec:
         elif v.name not in replacement:
             variables.append(v)
     rewrite = _Rewriter(replacement)
+    for group in groups:
+        for conjunct in group.implied:
+            rewrite.memo[id(conjunct)] = (conjunct, BoolConst(True, conjunct.span))
     parts = tuple(GR1Part(p.side, p.kind, p.name, rewrite(p.formula), p.span, p.note)
                   for p in spec.parts)
     return GR1Spec(spec.name, tuple(variables), parts, spec.source, spec.filename)

@@ -395,14 +395,14 @@ def _conjuncts(f: ast.Expr) -> Iterator[ast.Expr]:
 
 
 def _children(e: ast.Expr) -> tuple[ast.Expr, ...]:
+    # The common node types first, without the match: this runs for every node of every part.
+    if isinstance(e, ast.Name | ast.BoolConst | ast.IntConst):
+        return ()
+    if isinstance(e, ast.Binary | ast.Compare | ast.Arith | ast.Until):
+        return (e.left, e.right)
+    if isinstance(e, ast.Not | ast.Next | ast.Temporal):
+        return (e.arg,)
     match e:
-        case ast.BoolConst() | ast.IntConst() | ast.Name():
-            return ()
-        case ast.Next(arg=arg) | ast.Not(arg=arg) | ast.Temporal(arg=arg):
-            return (arg,)
-        case ast.Binary(left=l, right=r) | ast.Until(left=l, right=r) | \
-                ast.Compare(left=l, right=r) | ast.Arith(left=l, right=r):
-            return (l, r)
         case ast.Index(base=base, indices=indices):
             return (base, *indices)
         case ast.Tuple(items=items):
@@ -415,11 +415,14 @@ def _children(e: ast.Expr) -> tuple[ast.Expr, ...]:
 
 
 def _walk(e: ast.Expr, under_next: bool = False) -> Iterator[tuple[ast.Expr, bool]]:
-    """Every node with whether it stands under a ``Next``."""
-    yield e, under_next
-    inner = under_next or isinstance(e, ast.Next)
-    for child in _children(e):
-        yield from _walk(child, inner)
+    """Every node, parents before children and left to right, with whether it stands under a
+    ``Next``. Iterative: nested generators would cost one step per level for every node."""
+    stack = [(e, under_next)]
+    while stack:
+        node, below = stack.pop()
+        yield node, below
+        inner = below or isinstance(node, ast.Next)
+        stack.extend((child, inner) for child in reversed(_children(node)))
 
 
 def _names(e: ast.Expr) -> Iterator[str]:

@@ -10,9 +10,10 @@ from __future__ import annotations
 
 import difflib
 import itertools
-from collections.abc import Mapping
+import operator
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import assert_never
+from typing import Any, assert_never, cast
 
 from mtdra.errors import Span, SpecError
 from mtdra.spec import ast
@@ -22,6 +23,29 @@ from mtdra.spec import ast
 class ArrayInfo:
     dims: tuple[ast.Dim, ...]
     is_bool: bool
+
+
+_Fn = Callable[[Mapping[str, int]], Any]
+"""A compiled constant expression: the binding of the quantified indices to its value."""
+
+_COMPARE: dict[ast.CmpOp, Callable[[int, int], bool]] = {
+    ast.CmpOp.EQ: operator.eq, ast.CmpOp.NE: operator.ne, ast.CmpOp.LT: operator.lt,
+    ast.CmpOp.LE: operator.le, ast.CmpOp.GT: operator.gt, ast.CmpOp.GE: operator.ge,
+}
+
+
+def _connective(op: ast.BinOp, a: _Fn, b: _Fn) -> _Fn:
+    match op:
+        case ast.BinOp.AND:
+            return lambda env: a(env) & b(env)
+        case ast.BinOp.OR:
+            return lambda env: a(env) | b(env)
+        case ast.BinOp.IMPLIES:
+            return lambda env: (not a(env)) | b(env)
+        case ast.BinOp.IFF:
+            return lambda env: a(env) == b(env)
+        case _:
+            assert_never(op)
 
 
 def element_name(base: str, indices: tuple[int, ...]) -> str:
@@ -41,33 +65,130 @@ class Expander:
         self.scalars = scalars
         self.arrays = arrays
         self.defines = defines
+        self._int_fns: dict[int, tuple[ast.Expr, _Fn | None]] = {}
+        self._bool_fns: dict[int, tuple[ast.Expr, _Fn | None]] = {}
 
     # -- compile-time integers (indices, ranges, guards) --------------------------------------
+    #
+    # A quantifier's guard and an array's indices are evaluated once per binding: the paper's
+    # one-hot spec evaluates 9,216 guards. Each expression is therefore turned once into a
+    # Python function of the binding (``_compiled``), which is what ``const_int`` and
+    # ``const_bool`` call. Where that function fails (a name without a value) or where the
+    # expression is not one it handles, the evaluation is done again by the tree walk
+    # (``_eval_int``, ``_eval_bool``), which gives the same value or the error message.
 
     def const_int(self, expr: ast.Expr, env: Mapping[str, int]) -> int:
+        fn = self._compiled(expr, self._int_fns, self._int_fn)
+        if fn is not None:
+            try:
+                return cast(int, fn(env))
+            except KeyError:
+                pass
+        return self._eval_int(expr, env)
+
+    def const_bool(self, expr: ast.Expr, env: Mapping[str, int]) -> bool:
+        fn = self._compiled(expr, self._bool_fns, self._bool_fn)
+        if fn is not None:
+            try:
+                return cast(bool, fn(env))
+            except KeyError:
+                pass
+        return self._eval_bool(expr, env)
+
+    @staticmethod
+    def _compiled(expr: ast.Expr, cache: dict[int, tuple[ast.Expr, _Fn | None]],
+                  compile_fn: Callable[[ast.Expr], _Fn | None]) -> _Fn | None:
+        hit = cache.get(id(expr))
+        if hit is None:
+            # The node is kept in the value so that its id stays valid.
+            hit = (expr, compile_fn(expr))
+            cache[id(expr)] = hit
+        return hit[1]
+
+    def _int_fn(self, expr: ast.Expr) -> _Fn | None:
+        """``expr`` as a function of the binding, None where only the tree walk applies. The
+        function raises ``KeyError`` for a name that has no value in the binding."""
+        match expr:
+            case ast.IntConst(value=value):
+                return lambda env: value
+            case ast.Name(name=name) if name in self.defines:
+                # No binding has a define's name: ``bindings`` refuses such an index.
+                return self._int_fn(self.defines[name].body)
+            case ast.Name(name=name):
+                return lambda env: env[name]
+            case ast.Arith(op=op, left=left, right=right):
+                a, b = self._int_fn(left), self._int_fn(right)
+                if a is None or b is None:
+                    return None
+                if op is ast.ArithOp.ADD:
+                    return lambda env: a(env) + b(env)
+                return lambda env: a(env) - b(env)
+            case _:
+                return None
+
+    def _bool_fn(self, expr: ast.Expr) -> _Fn | None:
+        """Like ``_int_fn`` for a guard. Both sides of a connective are evaluated, as the tree
+        walk does, so that an error on either side is never skipped."""
+        match expr:
+            case ast.BoolConst(value=value):
+                return lambda env: value
+            case ast.Not(arg=arg):
+                f = self._bool_fn(arg)
+                return None if f is None else (lambda env: not f(env))
+            case ast.Binary(op=op, left=left, right=right):
+                a, b = self._bool_fn(left), self._bool_fn(right)
+                return None if a is None or b is None else _connective(op, a, b)
+            case ast.Compare(op=op, left=ast.Tuple(items=li), right=ast.Tuple(items=ri)):
+                if op not in (ast.CmpOp.EQ, ast.CmpOp.NE) or len(li) != len(ri):
+                    return None
+                pairs = [(self._int_fn(x), self._int_fn(y)) for x, y in zip(li, ri, strict=True)]
+                if any(x is None or y is None for x, y in pairs):
+                    return None
+                fns = cast(list[tuple[_Fn, _Fn]], pairs)
+                is_eq = op is ast.CmpOp.EQ
+
+                def compare_tuples(env: Mapping[str, int]) -> bool:
+                    for x, y in fns:  # the first pair that differs decides, as in all()
+                        if x(env) != y(env):
+                            return not is_eq
+                    return is_eq
+
+                return compare_tuples
+            case ast.Compare(op=op, left=left, right=right):
+                a, b = self._int_fn(left), self._int_fn(right)
+                if a is None or b is None:
+                    return None
+                compare = _COMPARE[op]
+                return lambda env: compare(a(env), b(env))
+            case ast.Name(name=name) if name in self.defines:
+                return self._bool_fn(self.defines[name].body)
+            case _:
+                return None
+
+    def _eval_int(self, expr: ast.Expr, env: Mapping[str, int]) -> int:
         match expr:
             case ast.IntConst(value=value):
                 return value
             case ast.Name(name=name) if name in env:
                 return env[name]
             case ast.Name(name=name) if name in self.defines:
-                return self.const_int(self.defines[name].body, env)
+                return self._eval_int(self.defines[name].body, env)
             case ast.Arith(op=op, left=left, right=right):
-                a, b = self.const_int(left, env), self.const_int(right, env)
+                a, b = self._eval_int(left, env), self._eval_int(right, env)
                 return a + b if op is ast.ArithOp.ADD else a - b
             case _:
                 raise SpecError(
                     "expected a constant integer here (a literal, a quantified index or a "
                     "define of a constant)" + _binding_text(env), expr.span)
 
-    def const_bool(self, expr: ast.Expr, env: Mapping[str, int]) -> bool:
+    def _eval_bool(self, expr: ast.Expr, env: Mapping[str, int]) -> bool:
         match expr:
             case ast.BoolConst(value=value):
                 return value
             case ast.Not(arg=arg):
-                return not self.const_bool(arg, env)
+                return not self._eval_bool(arg, env)
             case ast.Binary(op=op, left=left, right=right):
-                a, b = self.const_bool(left, env), self.const_bool(right, env)
+                a, b = self._eval_bool(left, env), self._eval_bool(right, env)
                 match op:
                     case ast.BinOp.AND:
                         return a and b
@@ -83,13 +204,13 @@ class Expander:
                 if op not in (ast.CmpOp.EQ, ast.CmpOp.NE) or len(li) != len(ri):
                     raise SpecError("tuples are compared with = or != and must have the same "
                                     "length", expr.span)
-                same = all(self.const_int(a, env) == self.const_int(b, env)
+                same = all(self._eval_int(a, env) == self._eval_int(b, env)
                            for a, b in zip(li, ri, strict=True))
                 return same if op is ast.CmpOp.EQ else not same
             case ast.Compare(op=op, left=left, right=right):
-                return _compare(op, self.const_int(left, env), self.const_int(right, env))
+                return _COMPARE[op](self._eval_int(left, env), self._eval_int(right, env))
             case ast.Name(name=name) if name in self.defines:
-                return self.const_bool(self.defines[name].body, env)
+                return self._eval_bool(self.defines[name].body, env)
             case _:
                 raise SpecError("a quantifier's guard must be decidable at compile time: it may "
                                 "use only quantified indices and constants" + _binding_text(env),
@@ -240,24 +361,6 @@ def _binding_text(env: Mapping[str, int]) -> str:
     return " (with " + ", ".join(f"{k} = {v}" for k, v in env.items()) + ")"
 
 
-def _compare(op: ast.CmpOp, a: int, b: int) -> bool:
-    match op:
-        case ast.CmpOp.EQ:
-            return a == b
-        case ast.CmpOp.NE:
-            return a != b
-        case ast.CmpOp.LT:
-            return a < b
-        case ast.CmpOp.LE:
-            return a <= b
-        case ast.CmpOp.GT:
-            return a > b
-        case ast.CmpOp.GE:
-            return a >= b
-        case _:
-            assert_never(op)
-
-
 def _fold_arith(e: ast.Arith) -> ast.Expr:
     if isinstance(e.left, ast.IntConst) and isinstance(e.right, ast.IntConst):
         a, b = e.left.value, e.right.value
@@ -267,7 +370,7 @@ def _fold_arith(e: ast.Arith) -> ast.Expr:
 
 def _fold_compare(e: ast.Compare) -> ast.Expr:
     if isinstance(e.left, ast.IntConst) and isinstance(e.right, ast.IntConst):
-        return ast.BoolConst(_compare(e.op, e.left.value, e.right.value), e.span)
+        return ast.BoolConst(_COMPARE[e.op](e.left.value, e.right.value), e.span)
     return e
 
 
