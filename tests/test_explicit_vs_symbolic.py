@@ -10,13 +10,15 @@ from __future__ import annotations
 import json
 from collections.abc import Callable
 from typing import Any
+from unittest.mock import patch
 
 import pytest
 from gen import gr1_specs
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from mtdra.gr1 import solve, synthesize
+from mtdra.gr1 import Solution, solve, synthesize
+from mtdra.gr1.solver import _Fixpoint
 from mtdra.spec.ast import BoolConst
 from mtdra.spec.gr1spec import GR1Spec, InitMode, Semantics
 from verify.evaluate import holds
@@ -54,6 +56,32 @@ def _compare(spec: GR1Spec, semantics: Semantics, backend: str) -> None:
 def test_solvers_agree(data: st.DataObject, semantics: Semantics, backend: str) -> None:
     spec = data.draw(gr1_specs(moore=semantics is Semantics.MOORE), label="spec")
     _compare(spec, semantics, backend)
+
+
+def _states(solution: Solution, node: Any) -> frozenset[tuple[tuple[str, bool], ...]]:
+    """The assignments of the current digits in ``node``, to compare BDDs of two managers."""
+    game = solution.game
+    care = game.digits(game.spec.variables, False)
+    return frozenset(tuple(sorted(bits.items()))
+                     for bits in game.manager.pick_iter(node, care_vars=care))
+
+
+@pytest.mark.parametrize("semantics", list(Semantics), ids=lambda s: s.value)
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(data=st.data())
+def test_skipping_the_repeated_z_iteration_changes_nothing(
+    data: st.DataObject, semantics: Semantics
+) -> None:
+    spec = data.draw(gr1_specs(moore=semantics is Semantics.MOORE), label="spec")
+    fast = solve(spec, semantics, early_stop=False)
+    with patch.object(_Fixpoint, "repeats", lambda self, new_z: False):
+        full = solve(spec, semantics, early_stop=False)
+    assert fast.stats.z_iterations in (full.stats.z_iterations, full.stats.z_iterations - 1)
+    assert _states(fast, fast.winning) == _states(full, full.winning)
+    assert [[_states(fast, r) for r in rings] for rings in fast.y] == \
+        [[_states(full, r) for r in rings] for rings in full.y]
+    assert [[[_states(fast, x) for x in xs] for xs in ring] for ring in fast.x] == \
+        [[[_states(full, x) for x in xs] for xs in ring] for ring in full.x]
 
 
 @pytest.mark.parametrize("semantics", list(Semantics), ids=lambda s: s.value)

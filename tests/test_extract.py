@@ -18,8 +18,8 @@ from mtdra.gr1.bulk import extract_table
 from mtdra.spec import parse_spec
 from mtdra.spec.gr1spec import InitMode, Semantics
 
-# The module itself: ``mtdra.gr1.extract`` names the function once ``mtdra.gr1`` is imported.
-extract_module = importlib.import_module("mtdra.gr1.extract")
+# The module itself: ``mtdra.gr1.extraction`` names the function once ``mtdra.gr1`` is imported.
+extract_module = importlib.import_module("mtdra.gr1.extraction")
 
 EXAMPLE = """
 spec walk

@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from scenario_gen import scenarios
 
 from mtdra.gr1 import solve
-from mtdra.gr1.extract import extract
+from mtdra.gr1.extraction import extract
 from mtdra.scenario.generate import generate
 from mtdra.scenario.model import Capture, Rules, Scenario
 from mtdra.spec import parse_spec

@@ -106,9 +106,9 @@ def synth(spec: GR1Spec, options: SynthOptions, out: TextIO) -> int:
     """Solve ``spec``, report on ``out``, write the requested files; return the exit code."""
     import time
 
-    from mtdra.gr1 import counterstrategy, dump_symbolic, extract, solve
-    from mtdra.gr1.exclusive import compress, expand_counterstrategy, expand_strategy, find_groups
-    from mtdra.strategy import write_text_atomic
+    # Each phase imports its own code, so that a run for the verdict loads no extraction.
+    from mtdra.gr1.exclusive import compress, find_groups
+    from mtdra.gr1.solver import solve
 
     if options.output is not None and options.output == options.counterstrategy:
         raise InputError("-o and --counterstrategy name the same file")
@@ -160,6 +160,9 @@ def synth(spec: GR1Spec, options: SynthOptions, out: TextIO) -> int:
                 table.write(options.output)
                 counts = table.state_count, table.transition_count
             else:
+                from mtdra.gr1.exclusive import expand_strategy
+                from mtdra.gr1.extraction import extract
+
                 strategy = extract(solution)
                 if groups:
                     strategy = expand_strategy(strategy, spec, groups)
@@ -170,11 +173,17 @@ def synth(spec: GR1Spec, options: SynthOptions, out: TextIO) -> int:
                       f"{options.output}\n")
         if options.symbolic is not None:
             started = time.perf_counter()
+            from mtdra.gr1.symbolic_strategy import dump_symbolic
+
             files = dump_symbolic(solution, options.symbolic)
             seconds["symbolic"] = time.perf_counter() - started
             out.write(f"symbolic strategy -> {files[0]}, {files[1]}\n")
     elif options.counterstrategy is not None:
         started = time.perf_counter()
+        from mtdra.gr1.counter import counterstrategy
+        from mtdra.gr1.exclusive import expand_counterstrategy
+        from mtdra.strategy import write_text_atomic
+
         counter = counterstrategy(solution)
         if groups:
             counter = expand_counterstrategy(counter, spec, groups)

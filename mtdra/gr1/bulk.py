@@ -1,6 +1,6 @@
 """Explicit strategy extraction in bulk, with numpy arrays in place of a walk state by state.
 
-``mtdra.gr1.extract.extract`` walks the strategy one state at a time: a cofactor or two and a
+``mtdra.gr1.extraction.extract`` walks the strategy one state at a time: a cofactor or two and a
 ``pick_iter`` per state, about 0.2 ms each, which was most of a large grid's synthesis time.
 :func:`extract_table` builds the same strategy in three bulk steps:
 
@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 
-from mtdra.gr1.extract import _Answers, _explicit, initial_states
+from mtdra.gr1.extraction import _Answers, _explicit, initial_states
 from mtdra.gr1.solver import Solution
 from mtdra.spec.gr1spec import Variable
 from mtdra.strategy import (

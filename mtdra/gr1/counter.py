@@ -31,7 +31,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from mtdra.errors import InputError
-from mtdra.gr1.extract import strategy_variable
+from mtdra.gr1.extraction import strategy_variable
 from mtdra.gr1.solver import Solution
 from mtdra.spec.ast import Side
 from mtdra.spec.gr1spec import InitMode, Kind, Semantics, Variable

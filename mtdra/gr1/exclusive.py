@@ -73,9 +73,8 @@ import re
 from collections import deque
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
-from mtdra.gr1.counter import CounterStep, CounterStrategy, losing_play
-from mtdra.gr1.extract import strategy_variable, synthesize
 from mtdra.spec.ast import (
     Arith,
     Binary,
@@ -92,8 +91,13 @@ from mtdra.spec.ast import (
     Side,
 )
 from mtdra.spec.gr1spec import GR1Part, GR1Spec, InitMode, Kind, Semantics, Variable
-from mtdra.strategy import ExplicitStrategy, StrategyState, StrategyTransition, Value
 from mtdra.symbolic import Compiler, Manager, Node, VarTable, make_manager
+
+if TYPE_CHECKING:
+    # Needed only to write strategies back; imported there, so that finding groups before a
+    # solve loads no extraction code.
+    from mtdra.gr1.counter import CounterStrategy
+    from mtdra.strategy import ExplicitStrategy, Value
 
 MIN_MEMBERS = 3
 """The smallest group worth an integer: with two members the booleans are as cheap."""
@@ -383,6 +387,9 @@ def expand_strategy(
     the documented order of ``strategy.json`` (breadth first from the initial states sorted by
     their values, the transitions of each state by their inputs), so equal inputs give
     byte-identical files."""
+    from mtdra.gr1.extraction import strategy_variable
+    from mtdra.strategy import ExplicitStrategy, StrategyState, StrategyTransition
+
     expander = _Expander(original, groups)
     names = [v.name for v in strategy.variables]
     env_names = [v.name for v in strategy.env_variables]
@@ -445,6 +452,9 @@ def expand_counterstrategy(
     system's answer in the original variables, the states renumbered breadth first from the
     sorted initial states, and the losing play recomputed as ``mtdra.gr1.counter`` defines it
     (the system answering with its smallest legal values: the first edge)."""
+    from mtdra.gr1.counter import CounterStep, CounterStrategy, losing_play
+    from mtdra.gr1.extraction import strategy_variable
+
     expander = _Expander(original, groups)
     names = [v.name for v in counter.variables]
     env_names = [v.name for v in counter.variables if v.owner == "env"]
@@ -497,6 +507,8 @@ def synthesize_exclusive(
     unrealizable; solved with every exclusive group of :func:`find_groups` as one integer and
     the strategy written back in the variables of ``spec``. Without groups it is plain
     ``synthesize``. Raises what ``synthesize`` raises."""
+    from mtdra.gr1.extraction import synthesize
+
     groups = find_groups(spec, backend)
     if not groups:
         return synthesize(spec, semantics, init, backend, reorder)

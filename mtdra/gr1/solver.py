@@ -73,18 +73,18 @@ class Cpre:
     def __init__(self, game: SymbolicGame, semantics: Semantics) -> None:
         self.game = game
         self.semantics = semantics
-        self._env_next = game.digits(game.env_vars, True)
-        self._sys_next = game.digits(game.sys_vars, True)
+        self.env_next = game.digits(game.env_vars, True)
+        self.sys_next = game.digits(game.sys_vars, True)
 
     def __call__(self, target: Node) -> Node:
         game, m = self.game, self.game.manager
         if self.semantics is Semantics.MEALY:
             # ∀x'. (ρe → ∃y'. (ρs ∧ T))  =  ¬∃x'. (ρe ∧ ¬∃y'. (ρs ∧ T)): two relational products
-            answer = and_exists(m, game.sys_trans, target, self._sys_next)
-            result = ~and_exists(m, game.env_trans, ~answer, self._env_next)
+            answer = and_exists(m, game.sys_trans, target, self.sys_next)
+            result = ~and_exists(m, game.env_trans, ~answer, self.env_next)
         else:
-            forced = m.forall(self._env_next, ~game.env_trans | (game.sys_trans & target))
-            result = m.exist(self._sys_next, forced)
+            forced = m.forall(self.env_next, ~game.env_trans | (game.sys_trans & target))
+            result = m.exist(self.sys_next, forced)
         return result & game.domain
 
 
@@ -182,6 +182,8 @@ def solve(
         if early_stop and not initial_condition_holds(game, init, z):
             stopped_early = True
             break
+        if solver.repeats(z):
+            break
     realizable = not stopped_early and initial_condition_holds(game, init, z)
     finished = time.perf_counter()
     nodes = game.node_counts()
@@ -210,6 +212,8 @@ class _Fixpoint:
         self.x: tuple[tuple[tuple[Node, ...], ...], ...] = ()
         # x fixpoints of the previous z iteration, per (j, i), one per y iterate (incl. last).
         self._previous: dict[tuple[int, int], list[Node]] = {}
+        # The last y of each goal in the previous z iteration.
+        self._last_y: list[Node] = []
 
     def z_step(self, z: Node) -> Node:
         game, m = self.game, self.game.manager
@@ -219,6 +223,7 @@ class _Fixpoint:
         all_y: list[tuple[Node, ...]] = []
         all_x: list[tuple[tuple[Node, ...], ...]] = []
         current: dict[tuple[int, int], list[Node]] = {}
+        self._last_y = []
         for j, sys_goal in enumerate(game.sys_goals):
             toward_goal = sys_goal & z_next
             y = m.false
@@ -241,11 +246,39 @@ class _Fixpoint:
                 ring_x.append(tuple(xs))
                 y = new_y
             new_z &= y
+            self._last_y.append(y)
             all_y.append(tuple(rings))
             all_x.append(tuple(ring_x))
         self._previous = current
         self.y, self.x = tuple(all_y), tuple(all_x)
         return new_z
+
+    def repeats(self, new_z: Node) -> bool:
+        """Whether ``z_step(new_z)``, right after ``new_z = z_step(z)``, would return ``new_z``
+        with the same rings and x fixpoints, so that it need not be computed.
+
+        A sufficient condition, which costs about one step of the fixpoint: (1) every goal's y
+        equals ``new_z``, so every ring and every x fixpoint lies inside it; (2) no legal move
+        (ρe ∧ ρs) from a state of ``new_z`` that meets a goal ``J_s^j`` leaves ``new_z``. The
+        step reads z only in ``J_s^j ∧ z'`` and in ``z ∧ ...``. Both cpre's read their target
+        only on legal moves; by (1) and (2) the targets with z and with ``new_z`` agree on every
+        legal move from ``new_z``, so by induction over the rings each iterate, intersected
+        with ``new_z``, is the same set, and each x fixpoint found inside ``new_z`` is the
+        greatest for both. On the grids and the paper's example this saves the second of two
+        z iterations, half of the solve."""
+        game, m = self.game, self.game.manager
+        if not all(y == new_z for y in self._last_y):
+            return False
+        outside = ~game.table.prime(new_z)
+        for goal in game.sys_goals:
+            # The states with a legal move that meets the goal and leaves new_z, in two
+            # relational products as in the Mealy cpre (never new_z ∧ ¬new_z', which can be
+            # large when current and next digits are interleaved).
+            exits = and_exists(m, game.sys_trans, goal & outside, self.cpre.sys_next)
+            exits = and_exists(m, game.env_trans, exits, self.cpre.env_next)
+            if (exits & new_z) != m.false:
+                return False
+        return True
 
     def _x_fixpoint(
         self, z: Node, target: Node, env_goal: Node, previous: list[Node] | None, r: int

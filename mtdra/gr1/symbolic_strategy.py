@@ -2,7 +2,7 @@
 
 For each system goal j, ``relation[j]`` is a predicate of the transition (s, s'): from a state s
 in W pursuing goal j, every legal x' and every y' the system may answer. It allows every y' of
-the first non-empty priority level of ``mtdra.gr1.extract`` (the explicit strategy picks the
+the first non-empty priority level of ``mtdra.gr1.extraction`` (the explicit strategy picks the
 smallest of them), so it is a nondeterministic strategy; each of its determinizations wins.
 The memory update is unchanged: j becomes j+1 mod n exactly when ``goals[j]`` holds on the
 transition taken.
