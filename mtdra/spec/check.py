@@ -61,6 +61,7 @@ class _Checker:
         self.source = source
         self.filename = filename
         self.variables: list[Variable] = []
+        self.owner_of: dict[str, ast.Owner] = {}
         self.scalars: dict[str, bool] = {}
         self.arrays: dict[str, ArrayInfo] = {}
         self.defines: dict[str, ast.Define] = {}
@@ -124,6 +125,7 @@ class _Checker:
                 name = element_name(d.name, indices)
                 self.scalars[name] = is_bool
                 self.variables.append(Variable(name, decl.owner, lo, hi, is_bool))
+                self.owner_of[name] = decl.owner
 
     def check_define_cycles(self) -> None:
         state: dict[str, int] = {}  # 1 = on the current path, 2 = done
@@ -186,11 +188,9 @@ class _Checker:
             case ast.Temporal(op=ast.TempOp.ALWAYS, arg=ast.Temporal(op=ast.TempOp.EVENTUALLY,
                                                                      arg=body)):
                 self.plain(body, allow_next=True)
-                self.owner_rules(side, Kind.LIVENESS, body)
                 return [GR1Part(side, Kind.LIVENESS, part.name, body, f.span)]
             case ast.Temporal(op=ast.TempOp.ALWAYS, arg=body):
-                self.plain(body, allow_next=True)
-                self.owner_rules(side, Kind.SAFETY, body)
+                self.plain(body, allow_next=True, owners=(side, Kind.SAFETY))
                 return [GR1Part(side, Kind.SAFETY, part.name, body, f.span)]
             case ast.Temporal(op=ast.TempOp.EVENTUALLY):
                 stages = self.reach_chain(f)
@@ -203,27 +203,33 @@ class _Checker:
                                     "the assumption as G F φ", f.span, hint=ALLOWED_FORMS)
                 return self.rewrite_reach(part, stages, f, number)
             case _:
-                self.plain(f, allow_next=False, context="an init formula")
-                self.owner_rules(side, Kind.INIT, f)
+                self.plain(f, allow_next=False, context="an init formula",
+                           owners=(side, Kind.INIT))
                 return [GR1Part(side, Kind.INIT, part.name, f, f.span)]
 
-    def plain(self, f: ast.Expr, *, allow_next: bool, context: str = "") -> None:
-        """Check that ``f`` is free of temporal operators, and its types and literals."""
+    def plain(self, f: ast.Expr, *, allow_next: bool, context: str = "",
+              owners: tuple[ast.Side, Kind] | None = None) -> None:
+        """Check that ``f`` is free of temporal operators, and its types and literals; with
+        ``owners`` (the side and kind of the part), also the ownership rules. Errors come in
+        that order: the first misplaced operator, then types, then ownership."""
+        owner_error: SpecError | None = None
         for node, under_next in _walk(f):
-            match node:
-                case ast.Temporal() | ast.Until():
-                    op = "U" if isinstance(node, ast.Until) else node.op.value
-                    raise SpecError(f"temporal operator '{op}' not allowed here: this formula "
-                                    "is not GR(1)", node.span, hint=ALLOWED_FORMS)
-                case ast.Next():
-                    if not allow_next:
-                        raise SpecError(f"next is not allowed in {context or 'this formula'}",
-                                        node.span, hint="init parts read current values only")
-                    if under_next:
-                        raise SpecError("next may not be nested", node.span)
-                case _:
-                    pass
+            if isinstance(node, ast.Name):
+                if owners is not None and owner_error is None:
+                    owner_error = self.owner_error(owners, node, under_next)
+            elif isinstance(node, ast.Next):
+                if not allow_next:
+                    raise SpecError(f"next is not allowed in {context or 'this formula'}",
+                                    node.span, hint="init parts read current values only")
+                if under_next:
+                    raise SpecError("next may not be nested", node.span)
+            elif isinstance(node, ast.Temporal | ast.Until):
+                op = "U" if isinstance(node, ast.Until) else node.op.value
+                raise SpecError(f"temporal operator '{op}' not allowed here: this formula "
+                                "is not GR(1)", node.span, hint=ALLOWED_FORMS)
         self.type_of(f, expect_bool=True)
+        if owner_error is not None:
+            raise owner_error
 
     def type_of(self, e: ast.Expr, *, expect_bool: bool | None = None) -> bool:
         """Return True for a boolean expression, False for an integer one; check literals."""
@@ -279,22 +285,23 @@ class _Checker:
             raise SpecError(f"{lit_side.value} is outside the domain {var.lo}..{var.hi} of "
                             f"'{var.name}'", lit_side.span)
 
-    def owner_rules(self, side: ast.Side, kind: Kind, f: ast.Expr) -> None:
-        if side is not ast.Side.ASSUME or kind is Kind.LIVENESS:
-            return
-        owner = {v.name: v.owner for v in self.variables}
-        for node, under_next in _walk(f):
-            if not isinstance(node, ast.Name) or owner.get(node.name) is not ast.Owner.SYS:
-                continue
-            if kind is Kind.INIT:
-                raise SpecError(f"an init assumption may read environment variables only, not "
-                                f"system variable '{node.name}'", node.span,
-                                hint="move it to a guarantee")
-            if under_next:
-                raise SpecError(f"an assumption may not constrain the next value of system "
-                                f"variable '{node.name}'", node.span,
-                                hint="the environment moves first: its safety may read the "
-                                     "system's current values and its own next values")
+    def owner_error(self, owners: tuple[ast.Side, Kind], node: ast.Name,
+                    under_next: bool) -> SpecError | None:
+        """The error of reading ``node`` in a part of this side and kind, if it breaks a rule."""
+        side, kind = owners
+        if side is not ast.Side.ASSUME or kind is Kind.LIVENESS \
+                or self.owner_of.get(node.name) is not ast.Owner.SYS:
+            return None
+        if kind is Kind.INIT:
+            return SpecError(f"an init assumption may read environment variables only, not "
+                             f"system variable '{node.name}'", node.span,
+                             hint="move it to a guarantee")
+        if under_next:
+            return SpecError(f"an assumption may not constrain the next value of system "
+                             f"variable '{node.name}'", node.span,
+                             hint="the environment moves first: its safety may read the "
+                                  "system's current values and its own next values")
+        return None
 
     # -- nested reachability -------------------------------------------------------------------
 
@@ -329,6 +336,7 @@ class _Checker:
         n = len(stages)
         var = Variable(name, ast.Owner.SYS, 0, n, is_bool=False, auxiliary=True)
         self.variables.append(var)
+        self.owner_of[name] = var.owner
         self.scalars[name] = False
         span = f.span
         stage = ast.Name(name, span)
