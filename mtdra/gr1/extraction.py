@@ -32,7 +32,7 @@ from mtdra.strategy import (
     StrategyTransition,
     StrategyVariable,
 )
-from mtdra.symbolic import Manager, Node, Valuation, VarTable, node_count
+from mtdra.symbolic import Manager, Node, Valuation, VarTable, and_exists, node_count
 
 State = tuple[tuple[int, ...], int]
 """A strategy state: the values of all variables in spec order (booleans as 0/1) and memory."""
@@ -226,7 +226,7 @@ def smallest_answers(manager: Manager, relation: Node, sys_next: list[str]) -> N
     result = relation
     for digit in sys_next:
         low = manager.var(digit)
-        can_be_low = manager.exist(sys_next, result & ~low)
+        can_be_low = and_exists(manager, result, ~low, sys_next)
         result &= ~(can_be_low & low)
     return result
 
