@@ -78,32 +78,29 @@ class Expander:
     # (``_eval_int``, ``_eval_bool``), which gives the same value or the error message.
 
     def const_int(self, expr: ast.Expr, env: Mapping[str, int]) -> int:
-        fn = self._compiled(expr, self._int_fns, self._int_fn)
-        if fn is not None:
-            try:
-                return cast(int, fn(env))
-            except KeyError:
-                pass
-        return self._eval_int(expr, env)
+        return cast(int, self._const(expr, env, self._int_fns, self._int_fn, self._eval_int))
 
     def const_bool(self, expr: ast.Expr, env: Mapping[str, int]) -> bool:
-        fn = self._compiled(expr, self._bool_fns, self._bool_fn)
-        if fn is not None:
-            try:
-                return cast(bool, fn(env))
-            except KeyError:
-                pass
-        return self._eval_bool(expr, env)
+        return cast(bool, self._const(expr, env, self._bool_fns, self._bool_fn,
+                                      self._eval_bool))
 
     @staticmethod
-    def _compiled(expr: ast.Expr, cache: dict[int, tuple[ast.Expr, _Fn | None]],
-                  compile_fn: Callable[[ast.Expr], _Fn | None]) -> _Fn | None:
+    def _const(expr: ast.Expr, env: Mapping[str, int],
+               cache: dict[int, tuple[ast.Expr, _Fn | None]],
+               compile_fn: Callable[[ast.Expr], _Fn | None],
+               tree_walk: Callable[[ast.Expr, Mapping[str, int]], Any]) -> Any:
         hit = cache.get(id(expr))
         if hit is None:
             # The node is kept in the value so that its id stays valid.
             hit = (expr, compile_fn(expr))
             cache[id(expr)] = hit
-        return hit[1]
+        fn = hit[1]
+        if fn is not None:
+            try:
+                return fn(env)
+            except KeyError:
+                pass
+        return tree_walk(expr, env)
 
     def _int_fn(self, expr: ast.Expr) -> _Fn | None:
         """``expr`` as a function of the binding, None where only the tree walk applies. The
