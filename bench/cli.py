@@ -39,6 +39,7 @@ from bench.tools import (
     Omega,
     Slugs,
     Tool,
+    compile_sources,
     omega_problem,
     slugs_binary,
     slugs_knows_only_realizability,
@@ -195,6 +196,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.paper:
         instances += paper_instances()
     names = {t.name for t in tools}
+    compile_sources()
     prepared = []
     for instance in instances:
         _progress(f"preparing {instance.name}")

@@ -55,6 +55,22 @@ def child_env() -> dict[str, str]:
     return env
 
 
+PACKAGES = ("mtdra", "exporters", "verify", "bench")
+"""This checkout's Python packages, byte-compiled by :func:`compile_sources`."""
+
+
+def compile_sources(root: Path = ROOT) -> None:
+    """Byte-compile this checkout's packages, as pip does when it installs a package, so that
+    no measured run compiles them. An editable install compiles on first import, and not at
+    all where ``PYTHONDONTWRITEBYTECODE`` is set: then every run would compile mtdra's
+    modules again, about 40 ms of a 0.2 s run."""
+    import compileall
+
+    for package in PACKAGES:
+        if (root / package).is_dir():
+            compileall.compile_dir(root / package, quiet=1)
+
+
 def exit_code_verdict(m: Measurement) -> str | None:
     """The verdict of a run that follows mtdra's exit codes; None for anything else."""
     return {0: REALIZABLE, 1: UNREALIZABLE}.get(m.exit_code)

@@ -203,3 +203,13 @@ def test_the_profile_tables_classify_each_sample() -> None:
     assert "| write the file | 20.0% | 0.0% | 0.0% | 0.0% | 10.0% | 10.0% |" in text
     assert "outside CUDD: 20.0%; in the Python interpreter: 10.0%" in text
     assert "| cudd_and_exists | 60.0% |" in text and "| __and__ | 20.0% |" in text
+
+
+def test_sources_are_byte_compiled_before_the_runs(tmp_path: Path) -> None:
+    from bench.tools import compile_sources
+
+    package = tmp_path / "mtdra"
+    package.mkdir()
+    (package / "module.py").write_text("VALUE = 1\n", encoding="utf-8")
+    compile_sources(tmp_path)
+    assert [p.name.split(".")[0] for p in (package / "__pycache__").iterdir()] == ["module"]
