@@ -35,7 +35,9 @@ therefore give, at an exclusive state, the value the compressed game gives at it
 by induction over the iterates of the fixpoints, the winning region and every ring, restricted
 to exclusive states, are the images of the compressed ones. (A move that breaks a rule is
 handled alike in both games: an illegal x' is ignored, an illegal y' is never chosen, and a
-code outside 0..n-1 is as illegal as a non-exclusive value.)
+code outside 0..n-1 is as illegal as a non-exclusive value.) A conjunct of (a) that exactly-one
+alone implies (a singularity constraint) is true at every exclusive state, so the compressed
+spec writes it as ``true``; the integer's domain says the same.
 
 **Initial states, per init mode.** The solver looks only at initial states in θe (environment
 part) and θe ∧ θs (joint), and (b) makes all of them exclusive:
