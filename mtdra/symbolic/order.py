@@ -85,27 +85,23 @@ def _count_conjunctions(formulas: Iterable[Expr], ints: set[str],
     roots), such as ``ar = d1r & ac = d1c``."""
     links: dict[tuple[str, str], int] = {}
     seen: set[int] = set()
-    stack: list[Expr] = list(formulas)
-    while stack:
-        expr = stack.pop()
-        if id(expr) in seen:
-            continue
-        seen.add(id(expr))
-        if isinstance(expr, Binary) and expr.op is BinOp.AND:
-            conjuncts = _conjuncts(expr, seen)
-            roots: list[str] = []
-            for conjunct in conjuncts:
-                if isinstance(conjunct, Compare):
-                    for name in _reading_order(conjunct, ints):
-                        if root(name) not in roots:
-                            roots.append(root(name))
-                else:
-                    stack.append(conjunct)
-            _count_pairs(links, roots)
-        elif isinstance(expr, Binary):
-            stack.extend((expr.right, expr.left))
-        elif isinstance(expr, Not | Next):
-            stack.append(expr.arg)
+
+    def conjunction(expr: Expr) -> list[Expr] | None:
+        if not (isinstance(expr, Binary) and expr.op is BinOp.AND):
+            return None
+        roots: list[str] = []
+        others: list[Expr] = []
+        for conjunct in _conjuncts(expr, seen):
+            if isinstance(conjunct, Compare):
+                for name in _reading_order(conjunct, ints):
+                    if root(name) not in roots:
+                        roots.append(root(name))
+            else:
+                others.append(conjunct)
+        _count_pairs(links, roots)
+        return others
+
+    _visit_once(formulas, conjunction, seen)
     return links
 
 
@@ -124,20 +120,33 @@ def _all_formulas(spec: GR1Spec) -> Iterable[Expr]:
 def _count_links(formulas: Iterable[Expr], ints: set[str]) -> dict[tuple[str, str], int]:
     """How many comparison atoms read each pair of integers (each atom object counted once)."""
     links: dict[tuple[str, str], int] = {}
-    seen: set[int] = set()
+
+    def atom(expr: Expr) -> None:
+        if isinstance(expr, Compare):
+            _count_pairs(links, _reading_order(expr, ints))
+
+    _visit_once(formulas, atom, set())
+    return links
+
+
+def _visit_once(formulas: Iterable[Expr], visit: Callable[[Expr], list[Expr] | None],
+                seen: set[int]) -> None:
+    """Call ``visit`` on every node of ``formulas`` once (by identity), left to right, going
+    down through the connectives, ``!`` and next. Where ``visit`` returns a list, the walk
+    goes on into those nodes instead of the node's own operands."""
     stack: list[Expr] = list(formulas)
     while stack:
         expr = stack.pop()
         if id(expr) in seen:
             continue
         seen.add(id(expr))
-        if isinstance(expr, Compare):
-            _count_pairs(links, _reading_order(expr, ints))
+        inner = visit(expr)
+        if inner is not None:
+            stack.extend(inner)
         elif isinstance(expr, Binary):
             stack.extend((expr.right, expr.left))
         elif isinstance(expr, Not | Next):
             stack.append(expr.arg)
-    return links
 
 
 def _count_pairs(links: dict[tuple[str, str], int], names: list[str]) -> None:
