@@ -11,7 +11,12 @@
 from __future__ import annotations
 
 import itertools
+import marshal
+import os
 import re
+import subprocess
+import sys
+import types
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -416,20 +421,38 @@ def test_nested_reachability_with_a_conjunction_as_target() -> None:
 def test_the_cached_parser_reads_as_the_freshly_built_one(tmp_path: Path) -> None:
     from mtdra.spec import parser as parser_module
 
-    text = parser_module.resources.files("mtdra.grammar").joinpath("mtdra.lark").read_text(
-        encoding="utf-8")
-    path = str(tmp_path / "parser.lark")
-    fresh = parser_module.build_parser(text, None)
-    stored = parser_module.build_parser(text, path)  # builds and writes the cache
-    assert Path(path).stat().st_size > 0
-    loaded = parser_module.build_parser(text, path)  # reads it back
+    grammar = parser_module.find_spec("mtdra.grammar")
+    assert grammar is not None and grammar.origin is not None
+    text = Path(grammar.origin).with_name("mtdra.lark").read_text(encoding="utf-8")
+    path = tmp_path / "parser.code"
+    fresh = parser_module.load_runtime(text, None).Lark_StandAlone()
+    stored = parser_module.load_runtime(text, str(path)).Lark_StandAlone()  # writes the cache
+    written = path.read_bytes()
+    assert written and not list(tmp_path.glob("*.part"))
+    loaded = parser_module.load_runtime(text, str(path)).Lark_StandAlone()  # reads it back
+    assert path.read_bytes() == written
     for spec_text in [*SMALL_SPECS, EXAMPLE_TEXT]:
         tree = fresh.parse(spec_text)
         assert stored.parse(spec_text) == tree
         assert loaded.parse(spec_text) == tree
-    # A damaged cache file only costs a rebuild.
-    Path(path).write_bytes(b"not a parser")
-    assert parser_module.build_parser(text, path).parse(EXAMPLE_TEXT) == fresh.parse(EXAMPLE_TEXT)
+    # A damaged cache file, or one that holds no code, only costs a rebuild.
+    for damage in (b"not a parser", written[: len(written) // 2], marshal.dumps(1)):
+        path.write_bytes(damage)
+        rebuilt = parser_module.load_runtime(text, str(path)).Lark_StandAlone()
+        assert rebuilt.parse(EXAMPLE_TEXT) == fresh.parse(EXAMPLE_TEXT)
+        assert isinstance(marshal.loads(path.read_bytes()), types.CodeType)  # written again
+
+
+def test_a_run_with_the_parser_cached_does_not_import_lark(tmp_path: Path) -> None:
+    code = ("import sys; from mtdra.spec import parse_text; parse_text('env x : 0..3'); "
+            "print(sorted(m for m in sys.modules if m.split('.')[0] in ('lark', 'interegular')))")
+    env = {**os.environ, "XDG_CACHE_HOME": str(tmp_path)}
+    env.pop("MTDRA_NO_CACHE", None)
+    runs = [subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                           env=env, timeout=120, check=True).stdout.strip() for _ in range(2)]
+    assert runs[0] != "[]"  # the first run generates the parser with lark
+    assert runs[1] == "[]"
+    assert len(list((tmp_path / "mtdra").glob("parser-*.code"))) == 1
 
 
 def test_the_cache_folder_follows_xdg_and_can_be_turned_off(
