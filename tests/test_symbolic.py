@@ -246,3 +246,27 @@ def test_dd_is_imported_without_networkx_and_networkx_still_imports() -> None:
             "import networkx; print(networkx.__name__)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "networkx"
+
+
+def test_a_cudd_manager_starts_with_a_small_computed_table_that_grows() -> None:
+    import warnings
+    from pathlib import Path
+
+    from mtdra.gr1 import extract, solve
+    from mtdra.scenario.generate import generate_int
+    from mtdra.scenario.model import load_scenario
+    from mtdra.spec import parse_spec
+    from mtdra.symbolic.manager import CUDD_INITIAL_CACHE
+
+    def cache_size(manager: Any) -> int:
+        with warnings.catch_warnings():  # dd warns that the unit of another key changed
+            warnings.simplefilter("ignore")
+            return int(manager.statistics()["cache_size"])
+
+    assert cache_size(make_manager("cudd")) == CUDD_INITIAL_CACHE
+    # Extracting the strategy of the paper's example hits the table often enough that CUDD
+    # enlarges it.
+    example = Path(__file__).parents[1] / "examples" / "paper_example1.yaml"
+    solution = solve(parse_spec(generate_int(load_scenario(example))))
+    extract(solution)
+    assert cache_size(solution.game.manager) > CUDD_INITIAL_CACHE

@@ -23,6 +23,12 @@ Manager = Any
 
 BACKENDS = ("cudd", "autoref")
 
+CUDD_INITIAL_CACHE = 2**16
+"""Slots of CUDD's computed table at the start. CUDD's default, 2**18 slots, is filled when the
+manager is made: 7 ms and 7.7 MiB before the first BDD, which is most of a 16 x 16 verdict's
+solve time. CUDD doubles the table whenever its hit rate is above 30%, so large games get the
+larger table anyway: 64 x 64 and 128 x 128 solve as fast as with the default."""
+
 
 def make_manager(backend: str = "cudd", *, reorder: bool = False) -> Manager:
     """Return a fresh BDD manager of the named backend.
@@ -35,7 +41,7 @@ def make_manager(backend: str = "cudd", *, reorder: bool = False) -> Manager:
         _import_dd()
         import dd.cudd
 
-        manager = dd.cudd.BDD()
+        manager = dd.cudd.BDD(initial_cache_size=CUDD_INITIAL_CACHE)
     elif backend == "autoref":
         _import_dd()
         import dd.autoref
