@@ -29,6 +29,7 @@ from mtdra.spec.ast import (
 )
 from mtdra.spec.gr1spec import Variable
 from mtdra.symbolic import Compiler, VarTable, make_manager, variable_order
+from mtdra.symbolic.compiler import compare_terms
 
 BACKENDS = ["cudd", "autoref"]
 
@@ -129,6 +130,33 @@ def test_compiler_agrees_with_evaluation_on_every_valuation(backend: str, formul
                 expected |= table.cube(cur) & table.cube(nxt, primed=True)
     in_domain = table.domain(VARIABLES) & table.domain(VARIABLES, primed=True)
     assert (compiled & in_domain) == expected
+
+
+@settings(max_examples=150, deadline=None)
+@given(op=st.sampled_from(list(CmpOp)),
+       sides=st.tuples(*[st.lists(st.one_of(st.none(), st.integers(-3, 3)), min_size=8,
+                                  max_size=8)] * 2))
+def test_a_comparison_of_terms_is_the_disjunction_over_the_pairs_that_pass(
+        op: CmpOp, sides: tuple[list[int | None], list[int | None]]) -> None:
+    # Each term gives the valuation k of three digits (its own) the value sides[i][k], or no
+    # value; its conditions are disjoint, as a compiled term's are.
+    m = make_manager("autoref")
+    m.declare("a0", "a1", "a2", "b0", "b1", "b2")
+    terms: list[dict[int, Any]] = []
+    for prefix, values in zip("ab", sides, strict=True):
+        term: dict[int, Any] = {}
+        for k, value in enumerate(values):
+            if value is not None:
+                cube = m.cube({f"{prefix}{d}": bool(k >> d & 1) for d in range(3)})
+                term[value] = term.get(value, m.false) | cube
+        terms.append(term)
+    left, right = terms
+    expected = m.false
+    for a, a_cond in left.items():
+        for b, b_cond in right.items():
+            if _CMP[op](a, b):
+                expected |= a_cond & b_cond
+    assert compare_terms(m, op, left, right) == expected
 
 
 @pytest.mark.parametrize("backend", BACKENDS)

@@ -14,7 +14,7 @@ where a boolean is needed, nested Next) raise ``SpecError`` with the node's span
 from __future__ import annotations
 
 import operator
-from collections.abc import Callable
+from bisect import bisect_left, bisect_right
 from typing import assert_never
 
 from mtdra.errors import SpecError
@@ -34,19 +34,50 @@ from mtdra.spec.ast import (
 )
 from mtdra.spec.gr1spec import Variable
 from mtdra.symbolic.encoding import VarTable
-from mtdra.symbolic.manager import Node
+from mtdra.symbolic.manager import Manager, Node
 
 IntTerm = dict[int, Node]
 """An integer term: each possible value mapped to the (disjoint) condition giving it."""
 
-_COMPARE: dict[CmpOp, Callable[[int, int], bool]] = {
-    CmpOp.EQ: operator.eq,
-    CmpOp.NE: operator.ne,
-    CmpOp.LT: operator.lt,
-    CmpOp.LE: operator.le,
-    CmpOp.GT: operator.gt,
-    CmpOp.GE: operator.ge,
-}
+
+def compare_terms(m: Manager, op: CmpOp, left: IntTerm, right: IntTerm) -> Node:
+    """``left op right``: the disjunction, over the pairs of values (a, b) with ``a op b``, of
+    ``left[a] & right[b]``. Computed without a test per pair: for each value a of the left side,
+    the right side's condition of being equal to, below or above a comes from a lookup or from
+    running disjunctions over its sorted values (``x' = x + 1`` on 1..64 tested 4096 pairs)."""
+    if op is CmpOp.EQ:
+        result = m.false
+        for a, a_cond in left.items():
+            if a in right:
+                result |= a_cond & right[a]
+        return result
+    values = sorted(right)
+    # below[k]: the right side's value is one of values[:k]; above[k]: one of values[k:].
+    below, above = [m.false], [m.false]
+    for value in values:
+        below.append(below[-1] | right[value])
+    for value in reversed(values):
+        above.append(above[-1] | right[value])
+    above.reverse()
+    result = m.false
+    for a, a_cond in left.items():
+        # values[lo:hi] is [a] when the right side can be a, else empty.
+        lo, hi = bisect_left(values, a), bisect_right(values, a)
+        match op:
+            case CmpOp.NE:
+                cond = below[lo] | above[hi]
+            case CmpOp.LT:
+                cond = above[hi]
+            case CmpOp.LE:
+                cond = above[lo]
+            case CmpOp.GT:
+                cond = below[lo]
+            case CmpOp.GE:
+                cond = below[hi]
+            case _:
+                assert_never(op)
+        result |= a_cond & cond
+    return result
 
 
 class Compiler:
@@ -145,14 +176,7 @@ class Compiler:
             if op is CmpOp.NE:
                 return m.apply("xor", a, b)
             raise SpecError(f"ordering {op.value!r} of boolean formulas", expr.span)
-        test = _COMPARE[op]
-        a_term, b_term = self.term(left, primed), self.term(right, primed)
-        result = m.false
-        for a, a_cond in a_term.items():
-            for b, b_cond in b_term.items():
-                if test(a, b):
-                    result |= a_cond & b_cond
-        return result
+        return compare_terms(m, op, self.term(left, primed), self.term(right, primed))
 
     def _term(self, expr: Expr, primed: bool) -> IntTerm:
         m = self.manager
