@@ -174,6 +174,19 @@ def test_arithmetic_is_unbounded(backend: str) -> None:
 
 
 @pytest.mark.parametrize("backend", BACKENDS)
+def test_the_value_conditions_of_a_variable_are_its_equalities(backend: str) -> None:
+    variables = (Variable("r", Owner.ENV, 1, 64, False), Variable("s", Owner.SYS, -2, 2, False),
+                 Variable("t", Owner.SYS, 0, 0, False), Variable("u", Owner.SYS, 3, 7, False))
+    table = table_for(backend, variables)
+    for variable in variables:
+        for primed in (False, True):
+            values = table.values(variable.name, primed)
+            assert list(values) == list(variable.values())
+            assert values == {v: table.eq(variable.name, v, primed) for v in variable.values()}
+            assert table.values(variable.name, primed) is values  # made once
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
 def test_int_domain_is_enforced(backend: str) -> None:
     table = table_for(backend)
     m = table.manager

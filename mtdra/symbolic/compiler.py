@@ -186,8 +186,7 @@ class Compiler:
             case Name(name=name):
                 if self.is_boolean(expr):
                     raise SpecError(f"boolean variable {name!r} used as a number", expr.span)
-                variable = self.table.variable(name)
-                return {v: self.table.eq(name, v, primed) for v in variable.values()}
+                return self.table.values(name, primed)
             case Next(arg=arg):
                 if primed:
                     raise SpecError("nested next-step operator", expr.span)

@@ -134,6 +134,7 @@ class VarTable:
         self._prime_map = {d: d + PRIME for d in order[0::2]}
         self._unprime_map = {d + PRIME: d for d in order[0::2]}
         self._domains: dict[tuple[str, bool], Node] = {}
+        self._values: dict[tuple[str, bool], dict[int, Node]] = {}
 
     # -- names --------------------------------------------------------------------------------
 
@@ -171,6 +172,22 @@ class VarTable:
             literal = self.manager.var(digit)
             result &= literal if bit else ~literal
         return result
+
+    def values(self, name: str, primed: bool = False) -> dict[int, Node]:
+        """``{v: name = v}`` over the variable's domain, in ascending order; made once per
+        variable and copy (the compiler asks for it at every occurrence of the variable)."""
+        key = (name, primed)
+        if key not in self._values:
+            variable = self._by_name[name]
+            # The conditions of the codes, most significant digit first: each digit splits
+            # every prefix in two, one conjunction each, in place of one per digit and code.
+            prefixes = [self.manager.true]
+            for digit in self.digits(name, primed):
+                literal = self.manager.var(digit)
+                prefixes = [p & bit for p in prefixes for bit in (~literal, literal)]
+            self._values[key] = {variable.lo + code: prefixes[code]
+                                 for code in range(variable.size)}
+        return self._values[key]
 
     def domain(self, variables: Iterable[Variable], primed: bool = False) -> Node:
         """Conjunction of ``lo <= v <= hi`` over the given variables (code ≤ hi - lo)."""
