@@ -1,9 +1,9 @@
 """Where ``mtdra synth`` spends its time: per phase, per kind of code and per BDD operation.
 
-``python -m bench.profile SPEC [-o STRATEGY] [--rate HZ] [--raw FILE]`` runs ``mtdra synth SPEC``
-(with ``-o`` it writes the strategy too) under py-spy (``pip install py-spy``; it is not one of
-mtdra's dependencies), sampling native frames as well as Python ones, and prints three tables
-from the samples:
+``python -m bench.profile SPEC [-o STRATEGY] [--rate HZ] [--runs N] [--raw FILE]`` runs
+``mtdra synth SPEC`` (with ``-o`` it writes the strategy too; ``--runs`` times, samples pooled)
+under py-spy (``pip install py-spy``; it is not one of mtdra's dependencies), sampling native
+frames as well as Python ones, and prints three tables from the samples:
 
 * phases: which step of the run each sample is in, found from the mtdra functions on its stack
   (imports, parse, build, solve, and the extraction's steps);
@@ -155,6 +155,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("spec", nargs="?", help="the .gr1 specification to synthesize")
     parser.add_argument("-o", "--output", help="also write the strategy (synthesis)")
     parser.add_argument("--rate", type=int, default=250, help="samples per second (250)")
+    parser.add_argument("--runs", type=int, default=1,
+                        help="run it this many times and pool the samples (1); on a shared "
+                             "machine a single run's shares vary by several points")
     parser.add_argument("--raw", type=Path, help="read this py-spy raw file instead")
     args = parser.parse_args(argv)
     if args.raw is not None:
@@ -171,18 +174,24 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not Path(spy).exists():
         sys.stderr.write("error: py-spy is not installed (pip install py-spy)\n")
         return 2
+    if args.runs < 1:
+        parser.error("--runs must be at least 1")
+    synth = [sys.executable, "-m", "mtdra.cli", "synth", args.spec]
+    if args.output:
+        synth += ["-o", args.output]
+    samples: list[str] = []
     with tempfile.TemporaryDirectory() as folder:
         raw = Path(folder) / "samples.txt"
-        synth = [sys.executable, "-m", "mtdra.cli", "synth", args.spec]
-        if args.output:
-            synth += ["-o", args.output]
-        run = subprocess.run([spy, "record", "--native", "--rate", str(args.rate), "--format",
-                              "raw", "-o", str(raw), "--", *synth], capture_output=True,
-                             text=True, check=False)
-        if not raw.exists():
-            sys.stderr.write(run.stderr)
-            return 2
-        sys.stdout.write(tables(parse_raw(raw.read_text(encoding="utf-8").splitlines())))
+        for _ in range(args.runs):
+            raw.unlink(missing_ok=True)
+            run = subprocess.run([spy, "record", "--native", "--rate", str(args.rate),
+                                  "--format", "raw", "-o", str(raw), "--", *synth],
+                                 capture_output=True, text=True, check=False)
+            if not raw.exists():
+                sys.stderr.write(run.stderr)
+                return 2
+            samples += raw.read_text(encoding="utf-8").splitlines()
+    sys.stdout.write(tables(parse_raw(samples)))
     return 0
 
 

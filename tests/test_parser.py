@@ -435,12 +435,15 @@ def test_the_cached_parser_reads_as_the_freshly_built_one(tmp_path: Path) -> Non
         tree = fresh.parse(spec_text)
         assert stored.parse(spec_text) == tree
         assert loaded.parse(spec_text) == tree
-    # A damaged cache file, or one that holds no code, only costs a rebuild.
-    for damage in (b"not a parser", written[: len(written) // 2], marshal.dumps(1)):
+    # A damaged cache file, one that holds no code or the code of another key (another
+    # grammar, lark or Python) only costs a rebuild.
+    other = marshal.dumps((b"another key", compile("x = 1", "<other>", "exec")))
+    for damage in (b"not a parser", written[: len(written) // 2], marshal.dumps(1), other):
         path.write_bytes(damage)
         rebuilt = parser_module.load_runtime(text, str(path)).Lark_StandAlone()
         assert rebuilt.parse(EXAMPLE_TEXT) == fresh.parse(EXAMPLE_TEXT)
-        assert isinstance(marshal.loads(path.read_bytes()), types.CodeType)  # written again
+        key, code = marshal.loads(path.read_bytes())  # written again
+        assert key == parser_module.cache_key(text) and isinstance(code, types.CodeType)
 
 
 def test_a_run_with_the_parser_cached_does_not_import_lark(tmp_path: Path) -> None:

@@ -68,12 +68,16 @@ class Side(Enum):
 
 @dataclass(frozen=True, slots=True)
 class BoolConst:
+    """``true`` or ``false``."""
+
     value: bool
     span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
 class IntConst:
+    """An integer literal (negative when written with a minus sign)."""
+
     value: int
     span: Span | None = field(default=None, compare=False, repr=False)
 
@@ -105,12 +109,16 @@ class Next:
 
 @dataclass(frozen=True, slots=True)
 class Not:
+    """``!f``."""
+
     arg: Expr
     span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
 class Binary:
+    """A boolean connective: ``f & g``, ``f | g``, ``f -> g``, ``f <-> g``."""
+
     op: BinOp
     left: Expr
     right: Expr
@@ -119,6 +127,8 @@ class Binary:
 
 @dataclass(frozen=True, slots=True)
 class Compare:
+    """A comparison of two terms (or, with ``=`` and ``!=``, of two formulas)."""
+
     op: CmpOp
     left: Expr
     right: Expr
@@ -127,6 +137,8 @@ class Compare:
 
 @dataclass(frozen=True, slots=True)
 class Arith:
+    """``t + u`` or ``t - u``, over the unbounded integers."""
+
     op: ArithOp
     left: Expr
     right: Expr
@@ -135,6 +147,8 @@ class Arith:
 
 @dataclass(frozen=True, slots=True)
 class Temporal:
+    """``G f`` (``[]f``) or ``F f`` (``<>f``)."""
+
     op: TempOp
     arg: Expr
     span: Span | None = field(default=None, compare=False, repr=False)
@@ -142,6 +156,8 @@ class Temporal:
 
 @dataclass(frozen=True, slots=True)
 class Until:
+    """``f U g``."""
+
     left: Expr
     right: Expr
     span: Span | None = field(default=None, compare=False, repr=False)
@@ -184,11 +200,15 @@ Expr = (
 
 @dataclass(frozen=True, slots=True)
 class BoolType:
+    """The type ``bool``."""
+
     span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
 class IntType:
+    """The type ``lo..hi``."""
+
     lo: int
     hi: int
     span: Span | None = field(default=None, compare=False, repr=False)
@@ -208,6 +228,8 @@ class Dim:
 
 @dataclass(frozen=True, slots=True)
 class Declarator:
+    """One declared name, with its array dimensions: ``p[1..3]``."""
+
     name: str
     dims: tuple[Dim, ...] = ()
     span: Span | None = field(default=None, compare=False, repr=False)
@@ -225,6 +247,8 @@ class VarDecl:
 
 @dataclass(frozen=True, slots=True)
 class Define:
+    """``define name := body``, a macro."""
+
     name: str
     body: Expr
     span: Span | None = field(default=None, compare=False, repr=False)
@@ -245,6 +269,8 @@ Statement = VarDecl | Define | Part
 
 @dataclass(frozen=True, slots=True)
 class Spec:
+    """A whole specification: its optional ``spec NAME`` and its statements in order."""
+
     name: str | None
     statements: tuple[Statement, ...]
     span: Span | None = field(default=None, compare=False, repr=False)

@@ -21,6 +21,8 @@ from mtdra.spec import ast
 
 @dataclass(frozen=True, slots=True)
 class ArrayInfo:
+    """A declared array's dimensions and whether its elements are booleans."""
+
     dims: tuple[ast.Dim, ...]
     is_bool: bool
 

@@ -59,6 +59,8 @@ class Variable:
 
 @dataclass(frozen=True, slots=True)
 class GR1Part:
+    """One conjunct of the GR(1) form: its side, its kind and its core formula."""
+
     side: Side
     kind: Kind
     name: str | None
@@ -70,6 +72,8 @@ class GR1Part:
 
 @dataclass(frozen=True, slots=True)
 class GR1Spec:
+    """A checked specification: its scalar variables and its parts in the GR(1) form."""
+
     name: str | None
     variables: tuple[Variable, ...]
     parts: tuple[GR1Part, ...]

@@ -12,12 +12,12 @@ neither lark nor its grammar compiler.
 
 from __future__ import annotations
 
-import hashlib
 import io
 import marshal
 import os
 import sys
 import types
+import zlib
 from functools import cache
 from importlib.util import find_spec
 from pathlib import Path
@@ -52,8 +52,8 @@ _CMPOPS = {op.value: op for op in ast.CmpOp}
 # The name the generated module runs under: lark's dataclasses look their module up in
 # ``sys.modules``.
 _RUNTIME_NAME = "mtdra.spec._lark_standalone"
-# Part of the cache key: a change of what the cache file holds must give a new file name.
-_CACHE_FORMAT = "lark standalone parser, marshal"
+# Part of the cache key: a change of what the cache file holds must give a new key.
+_CACHE_FORMAT = "lark standalone parser, marshal, key stored"
 
 
 @cache
@@ -66,21 +66,32 @@ def _runtime() -> types.ModuleType:
 
 def load_runtime(text: str, cache_path: str | None) -> types.ModuleType:
     """lark's standalone parser module for the grammar ``text``. With ``cache_path``, its
-    compiled code is read from there, or generated, run and then stored there. A file that
-    cannot be read or does not hold code only costs the rebuild, which takes about 0.5 s, most
-    of it lark's check that no two terminals' patterns overlap (``strict``)."""
+    compiled code is read from there, or generated, run and then stored there. The file holds
+    the cache key (see :func:`cache_key`) beside the code; a file that cannot be read, or holds
+    another key or no code, only costs the rebuild, which takes about 0.5 s, most of it lark's
+    check that no two terminals' patterns overlap (``strict``)."""
+    key = cache_key(text)
     if cache_path is not None:
         try:
-            code = marshal.loads(Path(cache_path).read_bytes())
+            stored = marshal.loads(Path(cache_path).read_bytes())
         except (OSError, ValueError, EOFError, TypeError):
-            code = None
-        if isinstance(code, types.CodeType):
-            return _run(code)
+            stored = None
+        if isinstance(stored, tuple) and len(stored) == 2 and stored[0] == key \
+                and isinstance(stored[1], types.CodeType):
+            return _run(stored[1])
     code = compile(_standalone_source(text), "<lark standalone parser>", "exec")
     module = _run(code)  # stored only once it has run
     if cache_path is not None:
-        _store(cache_path, marshal.dumps(code))
+        _store(cache_path, marshal.dumps((key, code)))
     return module
+
+
+def cache_key(text: str) -> bytes:
+    """What the generated parser depends on: the grammar, lark's version (its ``__init__.py``,
+    read without importing lark), Python's version and the cache file's format."""
+    lark_spec = find_spec("lark")
+    lark_init = Path(lark_spec.origin).read_bytes() if lark_spec and lark_spec.origin else b""
+    return "\0".join((text, _CACHE_FORMAT, sys.version)).encode("utf-8") + b"\0" + lark_init
 
 
 def _standalone_source(text: str) -> str:
@@ -116,8 +127,8 @@ def _store(path: str, data: bytes) -> None:
 def cache_file(text: str) -> str | None:
     """Where the parser of ``text`` is cached: ``$XDG_CACHE_HOME/mtdra`` (by default
     ``~/.cache/mtdra``); None, for no cache, when that folder cannot be made or
-    ``MTDRA_NO_CACHE`` is set. The name hashes the grammar, lark's version (its
-    ``__init__.py``, read without importing lark) and Python's version."""
+    ``MTDRA_NO_CACHE`` is set. The name carries a checksum of the cache key, so that
+    installations that differ keep their own files; the key itself is checked on reading."""
     if os.environ.get("MTDRA_NO_CACHE"):
         return None
     base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
@@ -126,10 +137,7 @@ def cache_file(text: str) -> str | None:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError:
         return None
-    lark_spec = find_spec("lark")
-    lark_init = Path(lark_spec.origin).read_bytes() if lark_spec and lark_spec.origin else b""
-    key = "\0".join((text, _CACHE_FORMAT, sys.version)).encode("utf-8") + b"\0" + lark_init
-    return str(folder / f"parser-{hashlib.sha256(key).hexdigest()[:20]}.code")
+    return str(folder / f"parser-{zlib.crc32(cache_key(text)):08x}.code")
 
 
 def _span_of(meta: Any) -> Span | None:
