@@ -8,7 +8,6 @@ point at the user's text.
 
 from __future__ import annotations
 
-import difflib
 import itertools
 import operator
 from collections.abc import Callable, Mapping
@@ -331,6 +330,8 @@ class Expander:
         return results
 
     def undeclared(self, name: str, span: Span | None, env: Mapping[str, int]) -> SpecError:
+        import difflib  # only for this error message; not loaded by a run without errors
+
         known = itertools.chain(self.scalars, self.arrays, self.defines, env)
         close = difflib.get_close_matches(name, sorted(set(known) - {""}), n=1)
         message = f"undeclared name '{name}'"
