@@ -91,3 +91,29 @@ def test_states_too_wide_to_pack_are_walked() -> None:
     assert solution.realizable
     assert extract_table(solution) is None  # 65 bits of values
     assert len(extract_module.extract(solution).states) > 0
+
+
+@settings(max_examples=200, deadline=None)
+@given(rows=st.lists(st.lists(st.booleans(), min_size=8, max_size=8), min_size=4, max_size=4))
+def test_the_smallest_answers_keep_the_least_answer_of_each_state(
+        rows: list[list[bool]]) -> None:
+    # A relation of two state digits s0 s1 and three answer digits y0 y1 y2: rows[s][y] says
+    # whether answer y (y0 most significant) is allowed from state s.
+    from mtdra.symbolic import make_manager
+
+    m = make_manager("autoref")
+    m.declare("s0", "y0", "s1", "y1", "y2")  # answer digits between the state's, as in games
+
+    def cube(prefix: str, value: int, width: int) -> object:
+        return m.cube({f"{prefix}{k}": bool(value >> (width - 1 - k) & 1) for k in range(width)})
+
+    relation = m.false
+    expected = m.false
+    for s, allowed in enumerate(rows):
+        answers = [y for y in range(8) if allowed[y]]
+        for y in answers:
+            relation |= cube("s", s, 2) & cube("y", y, 3)
+        if answers:
+            expected |= cube("s", s, 2) & cube("y", min(answers), 3)
+    chosen = extract_module.smallest_answers(m, relation, ["y0", "y1", "y2"])
+    assert chosen == expected
