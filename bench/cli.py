@@ -39,6 +39,7 @@ from bench.tools import (
     Omega,
     Slugs,
     Tool,
+    cache_parser,
     compile_sources,
     omega_problem,
     slugs_binary,
@@ -197,6 +198,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         instances += paper_instances()
     names = {t.name for t in tools}
     compile_sources()
+    cache_parser()
     prepared = []
     for instance in instances:
         _progress(f"preparing {instance.name}")

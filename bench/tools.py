@@ -55,7 +55,7 @@ def child_env() -> dict[str, str]:
     return env
 
 
-PACKAGES = ("mtdra", "exporters", "verify", "bench")
+PACKAGES = ("mtdra", "grammar", "exporters", "verify", "bench")
 """This checkout's Python packages, byte-compiled by :func:`compile_sources`."""
 
 
@@ -69,6 +69,15 @@ def compile_sources(root: Path = ROOT) -> None:
     for package in PACKAGES:
         if (root / package).is_dir():
             compileall.compile_dir(root / package, quiet=1)
+
+
+def cache_parser() -> None:
+    """Have mtdra's parser in its cache folder (``mtdra.spec.parser``) before any measured
+    run. Where it is not there yet, as on a fresh machine, the first run would build it with
+    lark: half a second more than any later run."""
+    from mtdra.spec import parse_text
+
+    parse_text("env x : bool\n")
 
 
 def exit_code_verdict(m: Measurement) -> str | None:

@@ -213,3 +213,11 @@ def test_sources_are_byte_compiled_before_the_runs(tmp_path: Path) -> None:
     (package / "module.py").write_text("VALUE = 1\n", encoding="utf-8")
     compile_sources(tmp_path)
     assert [p.name.split(".")[0] for p in (package / "__pycache__").iterdir()] == ["module"]
+
+
+def test_the_parser_is_cached_before_the_runs(tmp_path: Path) -> None:
+    env = {**os.environ, "XDG_CACHE_HOME": str(tmp_path)}
+    env.pop("MTDRA_NO_CACHE", None)
+    subprocess.run([sys.executable, "-c", "from bench.tools import cache_parser; cache_parser()"],
+                   env=env, check=True, timeout=120)
+    assert len(list((tmp_path / "mtdra").glob("parser-*.code"))) == 1
