@@ -128,13 +128,22 @@ def _typed(row: list[int], flags: list[bool]) -> tuple[bool | int, ...]:
 
 def _blocks(template: str, columns: list[Ints], flags: list[bool]) -> Iterator[str]:
     """The items of ``template`` filled from ``columns`` (booleans as true/false), joined by
-    ``",\n"`` in blocks of at most CHUNK items."""
+    ``",\n"`` in blocks of at most CHUNK items.
+
+    Each block is one ``%`` of the template repeated, on the values laid out row after row in
+    an object array (numpy makes Python ints of the integers): a third faster than one ``%``
+    per item, which was most of the time spent writing a large strategy file."""
     total = len(columns[0])
+    repeated: dict[int, str] = {}
     for start in range(0, total, CHUNK):
-        values = [np.where(column[start:start + CHUNK] != 0, "true", "false").tolist() if flag
-                  else column[start:start + CHUNK].tolist()
-                  for column, flag in zip(columns, flags, strict=True)]
-        yield ",\n".join(map(template.__mod__, zip(*values, strict=True)))
+        size = min(CHUNK, total - start)
+        table = np.empty((size, len(columns)), dtype=object)
+        for k, (column, flag) in enumerate(zip(columns, flags, strict=True)):
+            part = column[start:start + size]
+            table[:, k] = np.where(part != 0, "true", "false") if flag else part
+        if size not in repeated:
+            repeated[size] = ",\n".join([template] * size)
+        yield repeated[size] % tuple(table.ravel().tolist())
 
 
 @dataclass(frozen=True)
