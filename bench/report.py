@@ -53,7 +53,8 @@ def ratio(results: Sequence[Result], r: Result, timeout: float | None) -> tuple[
     if base is None:
         return "-", None
     mine, theirs = r.median, base.median
-    if r.status == OK and base.status == OK and mine is not None and theirs:
+    if r.status in (OK, TIMEOUT) and base.status in (OK, TIMEOUT) and mine is not None \
+            and theirs:
         return f"{mine / theirs:.2f}", mine / theirs
     if r.status == TIMEOUT and base.status == OK and theirs and timeout is not None:
         return f"> {timeout / theirs:.2f}", None
@@ -74,8 +75,13 @@ def table_rows(results: Sequence[Result], timeout: float | None) -> list[list[st
             verdict = r.verdict or "/".join(sorted(set(r.verdicts)))
             median, minimum = _seconds(r.median), _seconds(r.minimum)
         elif r.status == TIMEOUT:
-            verdict, median, minimum = "timeout", f"> {timeout:g} s", "-"
             rss = "-" if r.peak_rss is None else f"> {r.peak_rss:.1f}"
+            if r.median is None:
+                verdict, median, minimum = "timeout", f"> {timeout:g} s", "-"
+            else:  # fewer than half the runs were stopped: the median is one that ended
+                runs = len(r.times) + r.stopped
+                verdict = f"{r.verdict or 'mixed'} ({r.stopped} of {runs} stopped)"
+                median, minimum = _seconds(r.median), _seconds(r.minimum)
         else:
             verdict, median, minimum = r.status, "-", "-"
         rows.append([r.instance.name, r.tool, r.phase, verdict, median, minimum, rss,
@@ -170,12 +176,14 @@ def write_plot(path: Path, results: Sequence[Result], timeout: float | None) -> 
     sizes = sorted({r.instance.n for r in grid if r.instance.n is not None})
     for (tool, phase), rows in series.items():
         points = [(r.instance.n, r.median) for r in rows
-                  if r.status == OK and r.instance.n is not None and r.median is not None]
+                  if r.status in (OK, TIMEOUT) and r.instance.n is not None
+                  and r.median is not None]
         colour = colours.get(tool, "tab:gray")
         if points:
             ax.plot([p[0] for p in points], [p[1] for p in points], styles.get(phase, ":"),
                     marker="o", color=colour, label=f"{tool} {phase}")
-        late = [r.instance.n for r in rows if r.status == TIMEOUT and r.instance.n is not None]
+        late = [r.instance.n for r in rows if r.status == TIMEOUT and r.instance.n is not None
+                and r.median is None]
         if late and timeout is not None:
             ax.plot(late, [timeout] * len(late), "x", color=colour, markersize=9,
                     label=None if points else f"{tool} {phase}")

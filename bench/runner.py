@@ -12,6 +12,7 @@ that instance and phase only.
 
 from __future__ import annotations
 
+import math
 import shlex
 import statistics
 from collections.abc import Callable
@@ -40,6 +41,8 @@ class Result:
     verdicts: list[str] = field(default_factory=list)
     times: list[float] = field(default_factory=list)
     """Wall times of the runs that ended with a verdict."""
+    stopped: int = 0
+    """Runs stopped at the time limit (after which the tool is not run again here)."""
     rss: list[float] = field(default_factory=list)
     """Peak memory of every run made, in MiB, also of a run killed or failed."""
     note: str = ""
@@ -52,7 +55,11 @@ class Result:
 
     @property
     def median(self) -> float | None:
-        return statistics.median(self.times) if self.times else None
+        """The median of all the runs made, a stopped run counting as longer than any other;
+        None when that falls on a stopped run (or no run ended)."""
+        times = sorted(self.times) + [math.inf] * self.stopped
+        middle = statistics.median(times) if times else math.inf
+        return middle if math.isfinite(middle) else None
 
     @property
     def minimum(self) -> float | None:
@@ -154,6 +161,7 @@ class _State:
         row.rss.append(m.peak_rss_mib)
         if m.timed_out:
             row.status = TIMEOUT
+            row.stopped += 1
             shown = f"timeout after {m.seconds:.1f} s"
         elif verdict is None:
             row.status = ERROR

@@ -221,3 +221,23 @@ def test_the_parser_is_cached_before_the_runs(tmp_path: Path) -> None:
     subprocess.run([sys.executable, "-c", "from bench.tools import cache_parser; cache_parser()"],
                    env=env, check=True, timeout=120)
     assert len(list((tmp_path / "mtdra").glob("parser-*.code"))) == 1
+
+
+def test_a_median_counts_a_stopped_run_as_the_longest() -> None:
+    from bench.report import ratio, table_rows
+
+    grid = _grid(4)
+    mtdra = Result(grid, "mtdra", "synthesis", verdicts=["realizable"] * 3, times=[2.0, 1.0, 3.0])
+    # Two runs ended and one was stopped: the median is the longer of the two that ended.
+    omega = Result(grid, "omega", "synthesis", status="timeout", verdicts=["realizable"] * 2,
+                   times=[315.0, 397.0], stopped=1)
+    # One ended and two were stopped: the median is a stopped run, known only to be longer.
+    slugs = Result(grid, "slugs", "synthesis", status="timeout", verdicts=["realizable"],
+                   times=[300.0], stopped=2)
+    results = [mtdra, omega, slugs]
+    assert (omega.median, slugs.median) == (397.0, None)
+    assert ratio(results, omega, 420.0) == ("198.50", 198.5)
+    assert ratio(results, slugs, 420.0) == ("> 210.00", None)
+    rows = {row[1]: row for row in table_rows(results, 420.0)}
+    assert rows["omega"][3:6] == ["realizable (1 of 3 stopped)", "397.000", "315.000"]
+    assert rows["slugs"][3:6] == ["timeout", "> 420 s", "-"]
