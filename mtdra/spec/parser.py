@@ -86,9 +86,11 @@ def load_runtime(text: str, cache_path: str | None) -> types.ModuleType:
     return module
 
 
+@cache
 def cache_key(text: str) -> bytes:
     """What the generated parser depends on: the grammar, lark's version (its ``__init__.py``,
-    read without importing lark), Python's version and the cache file's format."""
+    read without importing lark), Python's version and the cache file's format. Kept per text:
+    both the file's name and its check on reading need it."""
     lark_spec = find_spec("lark")
     lark_init = Path(lark_spec.origin).read_bytes() if lark_spec and lark_spec.origin else b""
     return "\0".join((text, _CACHE_FORMAT, sys.version)).encode("utf-8") + b"\0" + lark_init
