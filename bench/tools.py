@@ -75,9 +75,9 @@ def cache_parser() -> None:
     """Have mtdra's parser in its cache folder (``mtdra.spec.parser``) before any measured
     run. Where it is not there yet, as on a fresh machine, the first run would build it with
     lark: half a second more than any later run."""
-    from mtdra.spec import parse_text
+    from mtdra.spec.parser import load_parser
 
-    parse_text("env x : bool\n")
+    load_parser()
 
 
 def exit_code_verdict(m: Measurement) -> str | None:

@@ -294,6 +294,14 @@ def _to_ast() -> Any:
     return runtime.v_args(meta=True)(type("_ToAst", (runtime.Transformer,), methods))
 
 
+def load_parser() -> None:
+    """Load the parser now: from the cache folder, or built with lark and then stored there.
+    ``parse_text`` does this on its first call; the benchmark runner calls it before any
+    measured run."""
+    _parser()
+    _to_ast()
+
+
 def parse_text(text: str, filename: str | None = None) -> ast.Spec:
     """Parse specification text into a surface AST; raise ``SpecError`` on a syntax error."""
     runtime = _runtime()
