@@ -4,17 +4,17 @@
 ``pick_iter`` per state, about 0.2 ms each, which was most of a large grid's synthesis time.
 :func:`extract_table` builds the same strategy in three bulk steps:
 
-1. the states the strategy reaches, for each goal memory, by a symbolic breadth-first search
-   over the chosen transitions (one relational product per memory and step);
-2. every chosen transition of those states at once: the BDD of (reached ∧ chosen) is copied
-   into arrays, and its satisfying assignments are expanded level by level, each carrying the
-   packed codes of its source state, its inputs and its target state;
+1. the states the strategy reaches, for each goal memory, and the transitions it takes from them
+   (``mtdra.gr1.extraction.chosen_transitions``, a symbolic breadth-first search);
+2. every chosen transition at once: their BDD is copied into arrays, and its satisfying
+   assignments are expanded level by level, each carrying the packed codes of its source
+   state, its inputs and its target state;
 3. the numbering of the file's format (breadth first from the sorted initial states, the
    successors of a state by ascending inputs), computed on those arrays one layer at a time.
 
 The result is byte for byte the strategy of the walk (``tests/test_extract.py``). It applies
-when ``_Answers`` narrows the relation for all states at once and a state's values and memory
-fit in 62 bits; :func:`extract_table` returns None otherwise, and the walk is used.
+when a state's values and memory fit in 62 bits; :func:`extract_table` returns None otherwise,
+and the walk is used.
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 
-from mtdra.gr1.extraction import _Answers, _explicit, initial_states
+from mtdra.gr1.extraction import _explicit, chosen_transitions, initial_states
 from mtdra.gr1.solver import Solution
 from mtdra.spec.gr1spec import Variable
 from mtdra.strategy import (
@@ -39,7 +39,7 @@ from mtdra.strategy import (
     json_chunks,
     write_chunks_atomic,
 )
-from mtdra.symbolic import Manager, Node, and_exists
+from mtdra.symbolic import Manager, Node
 
 Ints = npt.NDArray[np.int64]
 
@@ -221,22 +221,16 @@ def extract_table(solution: Solution) -> StrategyTable | None:
     layout = _Layout.of(solution)
     if layout is None:
         return None
-    answers = _Answers(solution)
-    if answers.each_state:
-        return None
     game, m = solution.game, solution.game.manager
     goals = len(game.sys_goals)
-    starts: list[int] = []
-    initial_cube = m.false
-    for values in initial_states(solution):
-        starts.append(layout.key(values, 0))
-        initial_cube |= game.table.cube(values)
-    reached = _reached(solution, answers.parts, initial_cube)
+    initial_values = initial_states(solution)
+    starts = [layout.key(values, 0) for values in initial_values]
+    chosen = chosen_transitions(solution, initial_values)
     weights = layout.digit_weights(solution)
     pieces = []
-    for j, (meet, miss) in enumerate(answers.parts):
+    for j, (meet, miss) in enumerate(chosen.parts):
         for part, memory in ((meet, (j + 1) % goals), (miss, j)):
-            source, target = _assignments(m, reached[j] & part, weights)
+            source, target = _assignments(m, part, weights)
             pieces.append((source | (j << layout.memory_offset), layout.inputs(target),
                            target | (memory << layout.memory_offset)))
     source = np.concatenate([p[0] for p in pieces])
@@ -247,26 +241,6 @@ def extract_table(solution: Solution) -> StrategyTable | None:
     header = _explicit(solution, initial, [], [])
     return StrategyTable(header, state_values, state_memory, source_ids,
                          state_values[target_ids][:, sorted(layout.input_offsets)], target_ids)
-
-
-def _reached(solution: Solution, parts: list[tuple[Node, Node]], initial: Node) -> list[Node]:
-    """For each memory j, the states the strategy reaches with memory j (initially memory 0)."""
-    game, m = solution.game, solution.game.manager
-    goals = len(parts)
-    current = game.digits(game.spec.variables, False)
-    reached = [m.false] * goals
-    frontier = [m.false] * goals
-    reached[0] = frontier[0] = initial
-    while any(f != m.false for f in frontier):
-        found = [m.false] * goals
-        for j, (meet, miss) in enumerate(parts):
-            if frontier[j] == m.false:
-                continue
-            for part, memory in ((meet, (j + 1) % goals), (miss, j)):
-                found[memory] |= game.table.unprime(and_exists(m, frontier[j], part, current))
-        frontier = [found[k] & ~reached[k] for k in range(goals)]
-        reached = [reached[k] | frontier[k] for k in range(goals)]
-    return reached
 
 
 def _assignments(m: Manager, relation: Node, weights: dict[str, tuple[int, int]]

@@ -21,9 +21,10 @@ from __future__ import annotations
 
 from collections import deque
 from collections.abc import Mapping
+from dataclasses import dataclass
 
 from mtdra.gr1.solver import Solution, solve
-from mtdra.gr1.symbolic_strategy import strategy_relation
+from mtdra.gr1.symbolic_strategy import StrategyRelation
 from mtdra.spec.ast import Side
 from mtdra.spec.gr1spec import GR1Spec, InitMode, Kind, Semantics, Variable
 from mtdra.strategy import (
@@ -32,7 +33,7 @@ from mtdra.strategy import (
     StrategyTransition,
     StrategyVariable,
 )
-from mtdra.symbolic import Manager, Node, Valuation, VarTable, and_exists, node_count
+from mtdra.symbolic import Manager, Node, Valuation, VarTable, and_exists
 
 State = tuple[tuple[int, ...], int]
 """A strategy state: the values of all variables in spec order (booleans as 0/1) and memory."""
@@ -112,12 +113,9 @@ def extract(solution: Solution) -> ExplicitStrategy:
 def walk(solution: Solution) -> ExplicitStrategy:
     """The explicit strategy of a realizable, complete Solution, state by state.
 
-    How: the strategy relation of ``mtdra.gr1.symbolic_strategy`` (for each goal j, every answer
-    of the first non-empty level) is narrowed to the smallest answer y' of each (s, x') (see
-    :func:`smallest_answers`) and split by whether the transition meets J_s^j; each state then
-    needs a cofactor or two and an enumeration of its few transitions, in place of a search per
-    legal x'. The result is the same as choosing per state and x' as the module docstring says
-    (under Moore the level, hence the smallest answer, does not depend on x').
+    How: :func:`chosen_transitions` gives, for each memory j, the states the strategy reaches
+    and the transitions it takes from them; each state then needs a cofactor or two and an
+    enumeration of its few transitions, in place of a search per legal x'.
 
     Raises ``ValueError`` if the solution is not realizable or was stopped early.
     """
@@ -126,8 +124,9 @@ def walk(solution: Solution) -> ExplicitStrategy:
     game, table = solution.game, solution.game.table
     m = game.manager
     order, env_vars = game.spec.variables, game.env_vars
-    answers = _Answers(solution)
-    care = set(game.digits(env_vars, True)) | set(answers.sys_next)
+    starts = initial_states(solution)
+    chosen = chosen_transitions(solution, starts)
+    care = set(game.digits(env_vars, True)) | set(game.digits(game.sys_vars, True))
     env_decode = _Decoder(table, env_vars)
     step_decode = _Decoder(table, order)
 
@@ -144,12 +143,12 @@ def walk(solution: Solution) -> ExplicitStrategy:
             states.append(StrategyState(ids[key], _json_values(order, values), memory))
         return ids[key]
 
-    initial = tuple(dict.fromkeys(visit(v, 0) for v in initial_states(solution)))
+    initial = tuple(dict.fromkeys(visit(v, 0) for v in starts))
     while queue:
         values, j = queue.popleft()
         source = ids[(_key(order, values), j)]
         steps: list[tuple[tuple[int, ...], Valuation, Valuation, int]] = []
-        for moves, memory in answers.moves(table.assignment(values), j):
+        for moves, memory in chosen.moves(table.assignment(values), j):
             for bits in m.pick_iter(moves, care_vars=care):
                 inputs = env_decode(bits)
                 steps.append((_key(env_vars, inputs), inputs, step_decode(bits), memory))
@@ -164,59 +163,68 @@ def walk(solution: Solution) -> ExplicitStrategy:
     return _explicit(solution, initial, states, transitions)
 
 
-GLOBAL_BUDGET = 2_000_000
-"""Narrow the strategy relation to the smallest answers for all states at once when its size
-times the number of system digits is at most this; else state by state (see ``_Answers``)."""
+@dataclass(frozen=True)
+class ChosenTransitions:
+    """The transitions the explicit strategy takes, for each memory j: ``reached[j]`` the states
+    it reaches with memory j, and ``parts[j]`` its transitions from them, as predicates of
+    (s, x', y'): those that meet J_s^j (the memory becomes j+1 mod n), then the others (it
+    stays j)."""
 
-
-class _Answers:
-    """The chosen transitions of one state, from the strategy relation.
-
-    Narrowing the whole relation to the smallest answers costs about one quantification over
-    the whole relation per system digit; narrowing the cofactor of one state costs the same on a
-    tiny BDD, but once per state. The first pays on large grids with few digits (tens of
-    thousands of states); the second when the relation is large and few states are reached,
-    as with the one-hot encoding (48 digits per vehicle).
-    """
-
-    def __init__(self, solution: Solution) -> None:
-        game, m = solution.game, solution.game.manager
-        self.manager = m
-        self.env_trans = game.env_trans
-        self.goals = game.sys_goals
-        self.sys_next = game.digits(game.sys_vars, True)
-        relations = strategy_relation(solution)
-        size = sum(node_count(r) for r in relations)
-        self.each_state = size * len(self.sys_next) > GLOBAL_BUDGET
-        self.relations: list[Node] = []
-        self.parts: list[tuple[Node, Node]] = []
-        if self.each_state:
-            self.relations = list(relations)
-            return
-        for j, relation in enumerate(relations):
-            chosen = smallest_answers(m, relation, self.sys_next)
-            # Every legal x' of every winning state must have an answer.
-            unanswered = solution.winning & game.env_trans & ~m.exist(self.sys_next, chosen)
-            if unanswered != m.false:
-                raise RuntimeError("internal error: no winning answer from a winning state")
-            self.parts.append((chosen & self.goals[j], chosen & ~self.goals[j]))
+    manager: Manager
+    reached: tuple[Node, ...]
+    parts: tuple[tuple[Node, Node], ...]
 
     def moves(self, here: Mapping[str, bool], j: int) -> list[tuple[Node, int]]:
-        """The chosen transitions from the state ``here`` (its digits) with memory j, as
-        predicates of (x', y'), each with the memory after it: those that meet J_s^j, then the
-        others."""
+        """The chosen transitions from the reached state ``here`` (its digits) with memory j,
+        as predicates of (x', y'), each with the memory after it."""
         m = self.manager
-        following = (j + 1) % len(self.goals)
-        if self.each_state:
-            chosen = smallest_answers(m, m.let(here, self.relations[j]), self.sys_next)
-            if m.exist(self.sys_next, chosen) != m.let(here, self.env_trans):
-                raise RuntimeError("internal error: no winning answer from a winning state")
-            goal = m.let(here, self.goals[j])
-            meet, miss = chosen & goal, chosen & ~goal
-        else:
-            meet, miss = (m.let(here, part) for part in self.parts[j])
+        following = (j + 1) % len(self.parts)
+        meet, miss = (m.let(here, part) for part in self.parts[j])
         return [(node, memory) for node, memory in ((meet, following), (miss, j))
                 if node != m.false]
+
+
+def chosen_transitions(solution: Solution, starts: list[Valuation]) -> ChosenTransitions:
+    """The states reached from ``starts`` (with memory 0) and the transitions taken, found
+    breadth first: for each layer of new states, the strategy relation is built for those
+    states only and narrowed to the smallest answer of each (s, x') (see
+    :func:`smallest_answers`).
+
+    The explicit strategy reaches few of the winning states (2,123 of the 16 x 16 grid's), so
+    this is several times cheaper than building and narrowing the relation of the whole region
+    first (16 x 16: 0.13 -> 0.02 s; 64 x 64: 0.96 -> 0.20 s). The answers of a state depend
+    only on that state, so they are the same either way."""
+    game, m = solution.game, solution.game.manager
+    relation = StrategyRelation(solution)
+    sys_next = game.digits(game.sys_vars, True)
+    current = game.digits(game.spec.variables, False)
+    goals = len(game.sys_goals)
+    initial = m.false
+    for values in starts:
+        initial |= game.table.cube(values)
+    reached = [m.false] * goals
+    frontier = [m.false] * goals
+    reached[0] = frontier[0] = initial
+    meet, miss = [m.false] * goals, [m.false] * goals
+    while any(f != m.false for f in frontier):
+        found = [m.false] * goals
+        for j in range(goals):
+            if frontier[j] == m.false:
+                continue
+            chosen = smallest_answers(m, relation.for_states(j, frontier[j]), sys_next)
+            # Every legal x' of every reached state must have an answer.
+            unanswered = frontier[j] & game.env_trans & ~m.exist(sys_next, chosen)
+            if unanswered != m.false:
+                raise RuntimeError("internal error: no winning answer from a winning state")
+            goal = game.sys_goals[j]
+            meeting, missing = chosen & goal, chosen & ~goal
+            meet[j] |= meeting
+            miss[j] |= missing
+            for part, memory in ((meeting, (j + 1) % goals), (missing, j)):
+                found[memory] |= game.table.unprime(m.exist(current, part))
+        frontier = [found[k] & ~reached[k] for k in range(goals)]
+        reached = [reached[k] | frontier[k] for k in range(goals)]
+    return ChosenTransitions(m, tuple(reached), tuple(zip(meet, miss, strict=True)))
 
 
 def smallest_answers(manager: Manager, relation: Node, sys_next: list[str]) -> Node:

@@ -16,6 +16,7 @@ from __future__ import annotations
 import json
 import tempfile
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -30,77 +31,114 @@ def strategy_relation(solution: Solution) -> tuple[Node, ...]:
 
     Raises ``ValueError`` unless the solution is complete and realizable.
     """
+    relation = StrategyRelation(solution)
     m = solution.game.manager
-    return tuple(disjunction(m, pieces) for pieces in strategy_pieces(solution))
+    return tuple(relation.for_states(j, m.true) for j in range(len(solution.y)))
 
 
-def strategy_pieces(solution: Solution) -> tuple[tuple[Node, ...], ...]:
-    """``relation[j]`` of each goal j as pieces whose states (the s of the transitions) are
-    disjoint: one piece per ring and assumption, for the states that first enter the x
-    fixpoint of that ring and assumption.
+@dataclass(frozen=True)
+class _Shell:
+    """The states that first enter the x fixpoint of ring r and assumption i (``states``), with
+    what their levels need: ``x`` that fixpoint, ``lower_next`` the ring below primed (false for
+    r = 0) and ``second`` the target of level 2 (None where no level needs it whole)."""
 
-    Every level is built only for the states of its piece: such a state sits in a thin shell
-    of the winning region, and the BDDs restricted to it are small. Built over the whole
-    region and cut to the piece afterwards, as at first, the same relation of a 64 x 64 grid
-    took 10.7 s instead of 3.0 s. Raises ``ValueError`` unless the solution is complete and
-    realizable.
+    r: int
+    i: int
+    states: Node
+    x: Node
+    lower_next: Node
+    second: Node | None
+
+
+class StrategyRelation:
+    """``relation[j]`` of the module docstring, built for the states asked for.
+
+    The states of goal j are split into shells, one per ring and assumption: the states that
+    first enter the x fixpoint of that ring and assumption. A state's answers depend only on
+    its shell, so ``for_states(j, states)`` builds every level only for ``states`` within each
+    shell: such sets are small, and so are the BDDs restricted to them. Built over the whole region
+    and cut to a shell afterwards, as at first, the relation of a 64 x 64 grid took 10.7 s
+    instead of 3.0 s; built for the states the explicit strategy reaches, one breadth-first
+    layer at a time (``mtdra.gr1.extraction.chosen_transitions``), it is again several times
+    cheaper. Raises ``ValueError`` unless the solution is complete and realizable.
     """
-    if not (solution.realizable and solution.complete):
-        raise ValueError("a strategy needs a complete solution of a realizable spec")
-    game, table, m = solution.game, solution.game.table, solution.game.manager
-    env_next = game.digits(game.env_vars, True)
-    sys_next = game.digits(game.sys_vars, True)
-    mealy = solution.semantics is Semantics.MEALY
 
-    def answers(here: Node, here_env: Node, level: Node) -> Node:
+    def __init__(self, solution: Solution) -> None:
+        if not (solution.realizable and solution.complete):
+            raise ValueError("a strategy needs a complete solution of a realizable spec")
+        game, table, m = solution.game, solution.game.table, solution.game.manager
+        self._game, self._manager = game, m
+        self._env_next = game.digits(game.env_vars, True)
+        self._sys_next = game.digits(game.sys_vars, True)
+        self._mealy = mealy = solution.semantics is Semantics.MEALY
+        winning_next = table.prime(solution.winning)
+        needs_second = not mealy or any(goal != m.true for goal in game.env_goals)
+        # Per goal j: the answers of level 1, which do not depend on the ring (built once for
+        # all states), and the shells in the order of the rings.
+        self._first: list[Node] = []
+        self._shells: list[list[_Shell]] = []
+        for j, rings in enumerate(solution.y):
+            first = game.sys_goals[j] & winning_next
+            self._first.append(game.sys_trans & first if mealy
+                               else self._answers(m.true, game.env_trans, first))
+            shells: list[_Shell] = []
+            covered = m.false
+            lower_next = m.false
+            for r in range(len(rings)):
+                # Mealy games without assumptions to violate never need level 2's target whole.
+                second = first | lower_next if needs_second else None
+                for i, x in enumerate(solution.x[j][r]):
+                    states = x & ~covered
+                    covered |= states
+                    if states != m.false:
+                        shells.append(_Shell(r, i, states, x, lower_next, second))
+                lower_next = table.prime(rings[r])
+            self._shells.append(shells)
+
+    def _answers(self, here: Node, here_env: Node, level: Node) -> Node:
         """The answers y' of ``level`` from the states ``here`` (``here_env`` = here ∧ ρe)."""
-        if mealy:
+        game = self._game
+        if self._mealy:
             # Per (s, x'): the answers y' of the level.
             return here_env & game.sys_trans & level
         # Per s: the answers y' of the level good for every legal x'.
-        return here & m.forall(env_next, ~here_env | (game.sys_trans & level))
+        return here & self._manager.forall(self._env_next, ~here_env | (game.sys_trans & level))
 
-    winning_next = table.prime(solution.winning)
-    needs_second = not mealy or any(goal != m.true for goal in game.env_goals)
-    result: list[tuple[Node, ...]] = []
-    for j, rings in enumerate(solution.y):
+    def for_states(self, j: int, states: Node) -> Node:
+        """``relation[j] ∧ states``, built only for ``states``."""
+        game, table, m = self._game, self._game.table, self._manager
+        mealy, sys_next = self._mealy, self._sys_next
+        first_all = self._first[j]
         pieces: list[Node] = []
-        covered = m.false
         # The levels of the module docstring: 1. reach the goal; 2. also a lower ring;
-        # 3. also stay in x, violating the assumption. Each includes the ones above it.
-        first = game.sys_goals[j] & winning_next
-        # Level 1 does not depend on the ring: built once for all states. Under Mealy the
-        # answers of level 2 are those of level 1 and of the lower ring, so only the latter
-        # is built per piece.
-        first_all = game.sys_trans & first if mealy else answers(m.true, game.env_trans, first)
-        lower_next = m.false
-        for r in range(len(rings)):
-            # The target of level 2, the same for every piece of the ring; Mealy games without
-            # assumptions to violate never need it whole.
-            second = first | lower_next if needs_second else None
-            for i, x in enumerate(solution.x[j][r]):
-                here = x & ~covered
-                covered |= here
-                if here == m.false:
-                    continue
-                here_env = here & game.env_trans
-                first_options = (here_env if mealy else here) & first_all
-                allowed = first_options
-                if r > 0:
-                    second_options = (first_options | answers(here, here_env, lower_next)
-                                      if mealy else answers(here, here_env, second))
-                    allowed = first_options | (~m.exist(sys_next, first_options)
-                                               & second_options)
+        # 3. also stay in x, violating the assumption. Each includes the ones above it. Under
+        # Mealy the answers of level 2 are those of level 1 and of the lower ring, so only the
+        # latter is built per shell.
+        for shell in self._shells[j]:
+            here = shell.states & states
+            if here == m.false:
+                continue
+            here_env = here & game.env_trans
+            first_options = (here_env if mealy else here) & first_all
+            allowed = first_options
+            if shell.r > 0:
+                if mealy:
+                    second_options = first_options | self._answers(here, here_env,
+                                                                   shell.lower_next)
                 else:
-                    second_options = first_options
-                if game.env_goals[i] != m.true:
-                    third_options = answers(here, here_env,
-                                            second | (~game.env_goals[i] & table.prime(x)))
-                    allowed |= ~m.exist(sys_next, second_options) & third_options
-                pieces.append(allowed if mealy else here_env & game.sys_trans & allowed)
-            lower_next = table.prime(rings[r])
-        result.append(tuple(pieces))
-    return tuple(result)
+                    assert shell.second is not None
+                    second_options = self._answers(here, here_env, shell.second)
+                allowed = first_options | (~m.exist(sys_next, first_options) & second_options)
+            else:
+                second_options = first_options
+            assumption = game.env_goals[shell.i]
+            if assumption != m.true:
+                assert shell.second is not None
+                third_options = self._answers(
+                    here, here_env, shell.second | (~assumption & table.prime(shell.x)))
+                allowed |= ~m.exist(sys_next, second_options) & third_options
+            pieces.append(allowed if mealy else here_env & game.sys_trans & allowed)
+        return disjunction(m, pieces)
 
 
 def disjunction(manager: Manager, nodes: Sequence[Node]) -> Node:
