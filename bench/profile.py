@@ -32,7 +32,7 @@ from pathlib import Path
 
 PHASES = (
     # (name, a function on the stack that marks it), the first found from the top wins.
-    ("write the file", ("json_chunks", "_blocks", "write_chunks_atomic")),
+    ("write the file", ("json_chunks", "item_blocks", "write_chunks_atomic")),
     ("extract: number the states", ("_number",)),
     ("extract: enumerate transitions", ("_assignments", "_arrays")),
     ("extract: smallest answers", ("smallest_answers",)),

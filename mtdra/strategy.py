@@ -18,8 +18,9 @@ from __future__ import annotations
 import json
 import os
 import tempfile
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
+from itertools import chain
 from pathlib import Path
 from typing import Any
 
@@ -87,6 +88,14 @@ class ExplicitStrategy:
     def env_variables(self) -> tuple[StrategyVariable, ...]:
         return tuple(v for v in self.variables if v.owner == "env")
 
+    @property
+    def state_count(self) -> int:
+        return len(self.states)
+
+    @property
+    def transition_count(self) -> int:
+        return len(self.transitions)
+
     def to_dict(self) -> dict[str, Any]:
         """The JSON object, keys in the documented order."""
         names = [v.name for v in self.variables]
@@ -125,21 +134,24 @@ class ExplicitStrategy:
 
     def json_chunks(self) -> Iterator[str]:
         """:meth:`to_json` in pieces, so that a large file need not be held in memory whole."""
-        names = [json.dumps(v.name) for v in self.variables]
-        env_names = [json.dumps(v.name) for v in self.env_variables]
-        states = ",\n".join(
-            f'  {{\n   "id": {s.id},\n   "values": {_object_at(names, s.values, 4)},\n'
-            f'   "memory": {s.memory}\n  }}'
-            for s in self.states
-        )
-        transitions = ",\n".join(
-            f'  {{\n   "from": {t.source},\n   "inputs": {_object_at(env_names, t.inputs, 4)},\n'
-            f'   "to": {t.target}\n  }}'
-            for t in self.transitions
-        )
+        state_item, move_item = item_templates(self.variables)
+        flags = [False, *(v.is_bool for v in self.variables), False]
+        env_flags = [False, *(v.is_bool for v in self.env_variables), False]
+
+        def states(start: int, stop: int) -> list[Value | str]:
+            part = self.states[start:stop]
+            return _item_values([s.id for s in part], [s.values for s in part],
+                                [s.memory for s in part], flags)
+
+        def moves(start: int, stop: int) -> list[Value | str]:
+            part = self.transitions[start:stop]
+            return _item_values([t.source for t in part], [t.inputs for t in part],
+                                [t.target for t in part], env_flags)
+
         head = self.to_dict()
         del head["states"], head["transitions"]
-        return json_chunks(head, [states] if states else [], [transitions] if transitions else [])
+        return json_chunks(head, item_blocks(state_item, len(self.states), states),
+                           item_blocks(move_item, len(self.transitions), moves))
 
     def write(self, path: str | os.PathLike[str]) -> None:
         """Write :meth:`to_json` to ``path`` atomically (a temporary file, then a rename)."""
@@ -168,6 +180,52 @@ def item_template(keys: list[str], placeholders: list[str], depth: int) -> str:
     ``%`` placeholders in place of the values (and any ``%`` of a key doubled)."""
     return _object_at([key.replace("%", "%%") for key in keys], tuple(placeholders), depth,
                       raw=True)
+
+
+def item_templates(variables: Sequence[StrategyVariable]) -> tuple[str, str]:
+    """The ``%`` templates of a state item (id, the values, memory) and of a transition item
+    (from, the inputs, to) of a strategy of ``variables``, as the file lays them out:
+    integers go in with ``%d``, booleans as the words true and false with ``%s``."""
+    names = [json.dumps(v.name) for v in variables]
+    marks = ["%s" if v.is_bool else "%d" for v in variables]
+    env = [k for k, v in enumerate(variables) if v.owner == "env"]
+    state_item = ('  {\n   "id": %d,\n   "values": ' + item_template(names, marks, 4)
+                  + ',\n   "memory": %d\n  }')
+    move_item = ('  {\n   "from": %d,\n   "inputs": '
+                 + item_template([names[k] for k in env], [marks[k] for k in env], 4)
+                 + ',\n   "to": %d\n  }')
+    return state_item, move_item
+
+
+CHUNK = 50_000
+"""Items laid out per piece of a written strategy file."""
+
+
+def item_blocks(template: str, count: int,
+                values: Callable[[int, int], Sequence[Any]]) -> Iterator[str]:
+    """The ``count`` items of ``template`` joined by ``",\n"``, in blocks of at most CHUNK;
+    ``values(start, stop)`` gives the values of items start..stop-1, item after item.
+
+    Each block is one ``%`` of the template repeated: a third faster than one ``%`` per item,
+    which was most of the time spent writing a large strategy file."""
+    repeated: dict[int, str] = {}
+    for start in range(0, count, CHUNK):
+        size = min(CHUNK, count - start)
+        if size not in repeated:
+            repeated[size] = ",\n".join([template] * size)
+        yield repeated[size] % tuple(values(start, start + size))
+
+
+def _item_values(first: list[int], values: list[tuple[Value, ...]], last: list[int],
+                 flags: list[bool]) -> list[Value | str]:
+    """The values of items (a number, the values, a number) one item after another, for
+    ``item_blocks``; the booleans (``flags``) as the words true and false. Made column by
+    column, which is several times faster than item by item."""
+    columns: list[Sequence[Value | str]] = [first, *zip(*values, strict=True), last]
+    for k, flag in enumerate(flags):
+        if flag:
+            columns[k] = ["true" if v else "false" for v in columns[k]]
+    return list(chain.from_iterable(zip(*columns, strict=True)))
 
 
 def _object_at(keys: list[str], values: tuple[Any, ...], depth: int, raw: bool = False) -> str:

@@ -193,8 +193,8 @@ def test_the_profile_tables_classify_each_sample() -> None:
         "main (mtdra/cli.py:73);solve (mtdra/gr1/solver.py:174);__and__ (dd/cudd.pyx:10);"
         "cuddUniqueInter (dd/cudd.cpython-311-x86_64-linux-gnu.so);times (libc.so.6) 2",
         # writing the file: Python formatting, then the write system call
-        "main (mtdra/cli.py:73);StrategyTable.write (mtdra/gr1/bulk.py:115);_blocks (mtdra/gr1/"
-        "bulk.py:132) 1",
+        "main (mtdra/cli.py:73);StrategyTable.write (mtdra/gr1/bulk.py:115);item_blocks (mtdra/"
+        "strategy.py:222) 1",
         "main (mtdra/cli.py:73);StrategyTable.write (mtdra/gr1/bulk.py:115);write_chunks_atomic"
         " (mtdra/strategy.py:210);write (libc.so.6) 1",
     ]

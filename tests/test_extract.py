@@ -183,17 +183,20 @@ def test_both_ways_agree_on_random_specs(data: st.DataObject, semantics: Semanti
     _both_ways(spec, semantics, init, "cudd")
 
 
-def test_the_bulk_file_is_written_in_pieces_the_same(tmp_path: Path,
-                                                    monkeypatch: pytest.MonkeyPatch) -> None:
-    import mtdra.gr1.bulk as bulk
+def test_the_file_is_written_in_pieces_the_same(tmp_path: Path,
+                                               monkeypatch: pytest.MonkeyPatch) -> None:
+    import mtdra.strategy
 
     solution = solve(parse_spec(EXAMPLE), Semantics.MEALY, InitMode.FORALL_FORALL, "cudd")
     table = extract_table(solution)
+    walked = extract_module.walk(solution)
     assert table is not None and table.state_count > 3
-    monkeypatch.setattr(bulk, "CHUNK", 2)  # several pieces of states and of transitions
-    table.write(tmp_path / "s.json")
-    assert (tmp_path / "s.json").read_text(encoding="utf-8") == (
-        extract_module.walk(solution).to_json())
+    whole = walked.to_json()
+    monkeypatch.setattr(mtdra.strategy, "CHUNK", 2)  # several pieces of states and transitions
+    table.write(tmp_path / "table.json")
+    walked.write(tmp_path / "walked.json")
+    assert (tmp_path / "table.json").read_text(encoding="utf-8") == whole
+    assert (tmp_path / "walked.json").read_text(encoding="utf-8") == whole
 
 
 def test_states_too_wide_to_pack_are_walked() -> None:

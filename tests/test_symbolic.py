@@ -5,6 +5,7 @@ from __future__ import annotations
 import itertools
 import operator
 from collections.abc import Iterator
+from pathlib import Path
 from typing import Any
 
 import pytest
@@ -289,11 +290,10 @@ def test_dd_is_imported_without_networkx_and_networkx_still_imports() -> None:
     assert out.stdout.strip() == "networkx"
 
 
-def test_a_cudd_manager_starts_with_a_small_computed_table_that_grows() -> None:
+def test_a_cudd_manager_starts_with_a_small_computed_table_that_grows(tmp_path: Path) -> None:
     import warnings
-    from pathlib import Path
 
-    from mtdra.gr1 import extract, solve
+    from mtdra.gr1 import solve, strategy_relation
     from mtdra.scenario.generate import generate_int
     from mtdra.scenario.model import load_scenario
     from mtdra.spec import parse_spec
@@ -305,9 +305,12 @@ def test_a_cudd_manager_starts_with_a_small_computed_table_that_grows() -> None:
             return int(manager.statistics()["cache_size"])
 
     assert cache_size(make_manager("cudd")) == CUDD_INITIAL_CACHE
-    # Extracting the strategy of the paper's example hits the table often enough that CUDD
-    # enlarges it.
-    example = Path(__file__).parents[1] / "examples" / "paper_example1.yaml"
-    solution = solve(parse_spec(generate_int(load_scenario(example))))
-    extract(solution)
+    # Building the strategy relation of a 16 x 16 grid over its whole winning region hits the
+    # table often enough that CUDD enlarges it.
+    grid = tmp_path / "grid16.yaml"
+    grid.write_text("grid: {rows: 16, cols: 16}\nattacker: {start: [1, 1]}\n"
+                    "defenders: [{start: [16, 16]}]\ntargets: [[1, 8], [8, 8], [8, 1]]\n",
+                    encoding="utf-8")
+    solution = solve(parse_spec(generate_int(load_scenario(grid))))
+    strategy_relation(solution)
     assert cache_size(solution.game.manager) > CUDD_INITIAL_CACHE

@@ -10,10 +10,14 @@ import argparse
 import sys
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, TextIO
+from typing import TYPE_CHECKING, Any, TextIO
 
 from mtdra.errors import InputError
 from mtdra.spec.gr1spec import GR1Spec, InitMode, Semantics
+
+if TYPE_CHECKING:
+    from mtdra.gr1.bulk import StrategyTable
+    from mtdra.strategy import ExplicitStrategy
 
 EXIT_REALIZABLE = 0
 EXIT_UNREALIZABLE = 1
@@ -151,23 +155,19 @@ def synth(spec: GR1Spec, options: SynthOptions, out: TextIO) -> int:
     if solution.realizable:
         if options.output is not None:
             started = time.perf_counter()
-            from mtdra.gr1.bulk import extract_table  # numpy, needed only here
+            from mtdra.gr1.extraction import extract, strategy_of
 
-            # In bulk, straight from arrays to the file, where that applies (not for groups,
-            # whose strategy is rewritten in the spec's own variables).
-            table = None if groups else extract_table(solution)
-            if table is not None:
-                table.write(options.output)
-                counts = table.state_count, table.transition_count
-            else:
+            if groups:
                 from mtdra.gr1.exclusive import expand_strategy
-                from mtdra.gr1.extraction import extract
 
-                strategy = extract(solution)
-                if groups:
-                    strategy = expand_strategy(strategy, spec, groups)
-                strategy.write(options.output)
-                counts = len(strategy.states), len(strategy.transitions)
+                # Written back in the spec's own variables.
+                strategy: ExplicitStrategy | StrategyTable = expand_strategy(
+                    extract(solution), spec, groups)
+            else:
+                # Straight from arrays to the file for a large strategy (see strategy_of).
+                strategy = strategy_of(solution)
+            strategy.write(options.output)
+            counts = strategy.state_count, strategy.transition_count
             seconds["extract"] = time.perf_counter() - started
             out.write(f"strategy: {counts[0]} states, {counts[1]} transitions -> "
                       f"{options.output}\n")

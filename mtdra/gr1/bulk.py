@@ -1,8 +1,8 @@
-"""Explicit strategy extraction in bulk, with numpy arrays in place of a walk state by state.
+"""Explicit strategy extraction in bulk, with numpy arrays, for large strategies.
 
-``mtdra.gr1.extraction.extract`` walks the strategy one state at a time: a cofactor or two and a
-``pick_iter`` per state, about 0.2 ms each, which was most of a large grid's synthesis time.
-:func:`extract_table` builds the same strategy in three bulk steps:
+``mtdra.gr1.extraction.walk`` lists a strategy in plain Python, which is the faster way for a
+small one (no numpy to import); for a large grid, :func:`extract_table` builds the same
+strategy in three bulk steps on arrays:
 
 1. the states the strategy reaches, for each goal memory, and the transitions it takes from them
    (``mtdra.gr1.extraction.chosen_transitions``, a symbolic breadth-first search);
@@ -14,40 +14,44 @@
 
 The result is byte for byte the strategy of the walk (``tests/test_extract.py``). It applies
 when a state's values and memory fit in 62 bits; :func:`extract_table` returns None otherwise,
-and the walk is used.
+and the walk is used. ``mtdra.gr1.extraction.strategy_of`` chooses between the two.
 """
 
 from __future__ import annotations
 
-import json
 import os
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import numpy.typing as npt
 
-from mtdra.gr1.extraction import _explicit, chosen_transitions, initial_states
+from mtdra.gr1.extraction import (
+    ChosenTransitions,
+    KeyLayout,
+    chosen_transitions,
+    explicit_strategy,
+    initial_states,
+    node_lists,
+)
 from mtdra.gr1.solver import Solution
-from mtdra.spec.gr1spec import Variable
 from mtdra.strategy import (
     ExplicitStrategy,
     StrategyState,
     StrategyTransition,
-    item_template,
+    item_blocks,
+    item_templates,
     json_chunks,
     write_chunks_atomic,
 )
-from mtdra.symbolic import Manager, Node
+from mtdra.symbolic import Manager, Node, Valuation
 
 Ints = npt.NDArray[np.int64]
 
 KEY_BITS = 62
 """A state's packed values and memory must fit in this many bits (int64, kept non-negative)."""
 
-CHUNK = 50_000
-"""States or transitions laid out per piece of the written file."""
 
 
 @dataclass(frozen=True)
@@ -99,22 +103,15 @@ class StrategyTable:
         """``strategy.json`` in pieces, byte for byte ``self.to_explicit().to_json()``."""
         head = self.header.to_dict()
         del head["states"], head["transitions"]
-        variables = self.header.variables
-        env = self.env_columns
-        names = [json.dumps(v.name) for v in variables]
-        flags = [v.is_bool for v in variables]
-        # Integers go in with %d, booleans as the words true and false with %s.
-        marks = ["%s" if flag else "%d" for flag in flags]
-        state_item = ('  {\n   "id": %d,\n   "values": ' + item_template(names, marks, 4)
-                      + ',\n   "memory": %d\n  }')
-        move_item = ('  {\n   "from": %d,\n   "inputs": '
-                     + item_template([names[k] for k in env], [marks[k] for k in env], 4)
-                     + ',\n   "to": %d\n  }')
+        state_item, move_item = item_templates(self.header.variables)
+        flags = [v.is_bool for v in self.header.variables]
+        env_flags = [flags[k] for k in self.env_columns]
         ids = np.arange(self.state_count, dtype=np.int64)
-        states = _blocks(state_item, [ids, *self.values.T, self.memory],
-                         [False, *flags, False])
-        moves = _blocks(move_item, [self.source, *self.inputs.T, self.target],
-                        [False, *(flags[k] for k in env), False])
+        states = item_blocks(state_item, self.state_count,
+                             _rows([ids, *self.values.T, self.memory], [False, *flags, False]))
+        moves = item_blocks(move_item, self.transition_count,
+                            _rows([self.source, *self.inputs.T, self.target],
+                                  [False, *env_flags, False]))
         return json_chunks(head, states, moves)
 
     def write(self, path: str | os.PathLike[str]) -> None:
@@ -126,119 +123,74 @@ def _typed(row: list[int], flags: list[bool]) -> tuple[bool | int, ...]:
     return tuple(bool(value) if flag else value for value, flag in zip(row, flags, strict=True))
 
 
-def _blocks(template: str, columns: list[Ints], flags: list[bool]) -> Iterator[str]:
-    """The items of ``template`` filled from ``columns`` (booleans as true/false), joined by
-    ``",\n"`` in blocks of at most CHUNK items.
+def _rows(columns: list[Ints], flags: list[bool]) -> Callable[[int, int], list[object]]:
+    """The values of items start..stop-1 from ``columns`` (booleans as true/false), item after
+    item, for ``item_blocks``: laid out row after row in an object array, where numpy makes
+    Python ints of the integers."""
 
-    Each block is one ``%`` of the template repeated, on the values laid out row after row in
-    an object array (numpy makes Python ints of the integers): a third faster than one ``%``
-    per item, which was most of the time spent writing a large strategy file."""
-    total = len(columns[0])
-    repeated: dict[int, str] = {}
-    for start in range(0, total, CHUNK):
-        size = min(CHUNK, total - start)
-        table = np.empty((size, len(columns)), dtype=object)
+    def values(start: int, stop: int) -> list[object]:
+        table = np.empty((stop - start, len(columns)), dtype=object)
         for k, (column, flag) in enumerate(zip(columns, flags, strict=True)):
-            part = column[start:start + size]
+            part = column[start:stop]
             table[:, k] = np.where(part != 0, "true", "false") if flag else part
-        if size not in repeated:
-            repeated[size] = ",\n".join([template] * size)
-        yield repeated[size] % tuple(table.ravel().tolist())
+        flat: list[object] = table.ravel().tolist()
+        return flat
+
+    return values
 
 
-@dataclass(frozen=True)
-class _Layout:
-    """Where each variable's code sits in a packed state key and in the packed inputs: the
-    first variable in spec order is the most significant, so packed inputs compare as the
-    file orders them; the memory sits above all values."""
-
-    variables: tuple[Variable, ...]
-    offsets: tuple[int, ...]
-    input_offsets: dict[int, int]
-    memory_offset: int
-
-    @staticmethod
-    def of(solution: Solution) -> _Layout | None:
-        variables = solution.game.spec.variables
-        widths = [len(solution.game.table.digits(v.name)) for v in variables]
-        offsets, total = [], 0
-        for width in reversed(widths):
-            offsets.append(total)
-            total += width
-        offsets.reverse()
-        env = [k for k, v in enumerate(variables) if v in solution.game.env_vars]
-        input_offsets, at = {}, 0
-        for k in reversed(env):
-            input_offsets[k] = at
-            at += widths[k]
-        goals = len(solution.game.sys_goals)
-        if total + (goals - 1).bit_length() > KEY_BITS:
-            return None
-        return _Layout(variables, tuple(offsets), input_offsets, total)
-
-    def digit_weights(self, solution: Solution) -> dict[str, tuple[int, int]]:
-        """For each BDD variable, what its value 1 adds to (source key, target key)."""
-        table = solution.game.table
-        weights: dict[str, tuple[int, int]] = {}
-        for k, variable in enumerate(self.variables):
-            for primed in (False, True):
-                digits = table.digits(variable.name, primed)
-                for position, digit in enumerate(digits):
-                    weight = 1 << (self.offsets[k] + len(digits) - 1 - position)
-                    weights[digit] = (0, weight) if primed else (weight, 0)
-        return weights
-
-    def inputs(self, targets: Ints) -> Ints:
-        """The packed inputs of transitions from their target keys."""
-        packed = np.zeros(len(targets), np.int64)
-        for k, at in self.input_offsets.items():
-            mask = (1 << self.variables[k].bits) - 1
-            packed |= ((targets >> self.offsets[k]) & mask) << at
-        return packed
-
-    def key(self, values: dict[str, bool | int], memory: int) -> int:
-        code = memory << self.memory_offset
-        for variable, offset in zip(self.variables, self.offsets, strict=True):
-            code |= (int(values[variable.name]) - variable.lo) << offset
-        return code
-
-    def decode(self, keys: Ints) -> tuple[Ints, Ints]:
-        """The values (one column per variable) and memories of packed state keys."""
-        columns = []
-        for variable, offset in zip(self.variables, self.offsets, strict=True):
-            mask = (1 << variable.bits) - 1
-            columns.append(((keys >> offset) & mask) + variable.lo)
-        values = np.stack(columns, axis=1) if columns else np.zeros((len(keys), 0), np.int64)
-        return values, keys >> self.memory_offset
+def _inputs(layout: KeyLayout, targets: Ints) -> Ints:
+    """The packed inputs of transitions from their target keys (``KeyLayout.inputs``)."""
+    packed = np.zeros(len(targets), np.int64)
+    for k, at in layout.input_offsets.items():
+        mask = (1 << layout.variables[k].bits) - 1
+        packed |= ((targets >> layout.offsets[k]) & mask) << at
+    return packed
 
 
-def extract_table(solution: Solution) -> StrategyTable | None:
+def _decode(layout: KeyLayout, keys: Ints) -> tuple[Ints, Ints]:
+    """The values (one column per variable) and memories of packed state keys."""
+    columns = []
+    for variable, offset in zip(layout.variables, layout.offsets, strict=True):
+        mask = (1 << variable.bits) - 1
+        columns.append(((keys >> offset) & mask) + variable.lo)
+    values = np.stack(columns, axis=1) if columns else np.zeros((len(keys), 0), np.int64)
+    return values, keys >> layout.memory_offset
+
+
+def extract_table(solution: Solution, starts: list[Valuation] | None = None,
+                  chosen: ChosenTransitions | None = None) -> StrategyTable | None:
     """The explicit strategy of a realizable, complete Solution as arrays (see the module
-    docstring), or None where the bulk steps do not apply. Raises ``ValueError`` as
-    ``extract`` does."""
+    docstring), or None where a state's key does not fit in KEY_BITS. ``starts`` and
+    ``chosen``, when given, are ``initial_states(solution)`` and its ``chosen_transitions``.
+    Raises ``ValueError`` as ``extract`` does."""
     if not (solution.realizable and solution.complete):
         raise ValueError("extract needs a complete solution of a realizable spec")
-    layout = _Layout.of(solution)
-    if layout is None:
+    layout = KeyLayout.of(solution)
+    if layout.bits > KEY_BITS:
         return None
-    game, m = solution.game, solution.game.manager
-    goals = len(game.sys_goals)
-    initial_values = initial_states(solution)
-    starts = [layout.key(values, 0) for values in initial_values]
-    chosen = chosen_transitions(solution, initial_values)
-    weights = layout.digit_weights(solution)
+    if starts is None:
+        starts = initial_states(solution)
+    if chosen is None:
+        chosen = chosen_transitions(solution, starts)
+    m = solution.game.manager
+    goals = len(chosen.parts)
+    split = layout.memory_offset
+    low = (1 << split) - 1
+    weights = {digit: (w >> split, w & low) for digit, w in layout.weights.items()}
     pieces = []
     for j, (meet, miss) in enumerate(chosen.parts):
         for part, memory in ((meet, (j + 1) % goals), (miss, j)):
             source, target = _assignments(m, part, weights)
-            pieces.append((source | (j << layout.memory_offset), layout.inputs(target),
-                           target | (memory << layout.memory_offset)))
+            pieces.append((source | (j << split), _inputs(layout, target),
+                           target | (memory << split)))
     source = np.concatenate([p[0] for p in pieces])
     inputs = np.concatenate([p[1] for p in pieces])
     target = np.concatenate([p[2] for p in pieces])
-    state_keys, initial, source_ids, target_ids = _number(source, inputs, target, starts)
-    state_values, state_memory = layout.decode(state_keys)
-    header = _explicit(solution, initial, [], [])
+    state_keys, initial, source_ids, target_ids = _number(
+        source, inputs, target, [layout.key(values, 0) for values in starts])
+    state_values, state_memory = _decode(layout, state_keys)
+    header = explicit_strategy(solution, initial, [], [])
     return StrategyTable(header, state_values, state_memory, source_ids,
                          state_values[target_ids][:, sorted(layout.input_offsets)], target_ids)
 
@@ -271,41 +223,10 @@ def _assignments(m: Manager, relation: Node, weights: dict[str, tuple[int, int]]
 
 
 def _arrays(m: Manager, root: Node) -> tuple[Ints, Ints, Ints, int]:
-    """The BDD of ``root`` as arrays: node 0 is the true constant; node k > 0 tests the
-    variable at ``level[k]`` and has the child edges ``low[k]`` and ``high[k]``. An edge is
-    ``2 * node + c``, c = 1 where it complements; ``root`` is the root's edge."""
-    true = m.true
-    index = {int(true): 0}
-    levels, lows, highs = [-1], [0], [0]
-    children: list[tuple[Node, Node]] = [(true, true)]
-
-    def regular(u: Node) -> Node:
-        return ~u if u.negated else u
-
-    todo = [regular(root)]
-    while todo:
-        u = todo.pop()
-        if int(u) in index:
-            continue
-        index[int(u)] = len(levels)
-        levels.append(u.level)
-        pair = (u.low, u.high)
-        children.append(pair)
-        lows.append(0)
-        highs.append(0)
-        for child in pair:
-            child = regular(child)
-            if int(child) not in index:
-                todo.append(child)
-
-    def edge(u: Node) -> int:
-        return 2 * index[int(regular(u))] + int(bool(u.negated))
-
-    for k in range(1, len(levels)):
-        low_child, high_child = children[k]
-        lows[k], highs[k] = edge(low_child), edge(high_child)
+    """The BDD of ``root`` as arrays (see ``mtdra.gr1.extraction.node_lists``)."""
+    levels, lows, highs, edge = node_lists(m, root)
     return (np.array(levels, np.int64), np.array(lows, np.int64), np.array(highs, np.int64),
-            edge(root))
+            edge)
 
 
 def _number(source: Ints, inputs: Ints, target: Ints, starts: list[int]

@@ -19,9 +19,9 @@ lies in W, so the ring argument of the paper applies at every step.
 
 from __future__ import annotations
 
-from collections import deque
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from mtdra.gr1.solver import Solution, solve
 from mtdra.gr1.symbolic_strategy import StrategyRelation
@@ -33,11 +33,10 @@ from mtdra.strategy import (
     StrategyTransition,
     StrategyVariable,
 )
-from mtdra.symbolic import Manager, Node, Valuation, VarTable, and_exists
+from mtdra.symbolic import Manager, Node, Valuation, and_exists
 
-State = tuple[tuple[int, ...], int]
-"""A strategy state: the values of all variables in spec order (booleans as 0/1) and memory."""
-
+if TYPE_CHECKING:
+    from mtdra.gr1.bulk import StrategyTable
 
 def synthesize(
     spec: GR1Spec,
@@ -99,68 +98,255 @@ def _key(order: tuple[Variable, ...], values: Mapping[str, bool | int]) -> tuple
     return tuple(int(values[v.name]) for v in order)
 
 
+SMALL = 30_000
+"""Strategies of at most this many transitions are listed in plain Python (:func:`walk`);
+larger ones in bulk with numpy arrays (``mtdra.gr1.bulk``), whose import alone costs about
+0.06 s and 15 MiB, more than listing a 16 x 16 grid's 8,453 transitions."""
+
+
 def extract(solution: Solution) -> ExplicitStrategy:
-    """The explicit strategy of a realizable, complete Solution (breadth-first, deterministic):
-    built in bulk by ``mtdra.gr1.bulk`` where that applies, else by :func:`walk`; the two give
-    the same strategy. Raises ``ValueError`` if the solution is not realizable or was stopped
-    early."""
-    from mtdra.gr1.bulk import extract_table
-
-    table = extract_table(solution)
-    return table.to_explicit() if table is not None else walk(solution)
+    """The explicit strategy of a realizable, complete Solution (breadth-first, deterministic).
+    Raises ``ValueError`` if the solution is not realizable or was stopped early."""
+    listed = strategy_of(solution)
+    return listed if isinstance(listed, ExplicitStrategy) else listed.to_explicit()
 
 
-def walk(solution: Solution) -> ExplicitStrategy:
-    """The explicit strategy of a realizable, complete Solution, state by state.
+def strategy_of(solution: Solution) -> ExplicitStrategy | StrategyTable:
+    """The explicit strategy of a realizable, complete Solution: listed by :func:`walk` when
+    it has at most SMALL transitions or its states do not fit the bulk extraction's keys, else
+    by ``mtdra.gr1.bulk.extract_table`` as arrays, which write the same file faster. Raises
+    ``ValueError`` if the solution is not realizable or was stopped early."""
+    if not (solution.realizable and solution.complete):
+        raise ValueError("extract needs a complete solution of a realizable spec")
+    starts = initial_states(solution)
+    chosen = chosen_transitions(solution, starts)
+    layout = KeyLayout.of(solution)
+    if chosen.count(len(layout.weights)) > SMALL:
+        from mtdra.gr1.bulk import extract_table
 
-    How: :func:`chosen_transitions` gives, for each memory j, the states the strategy reaches
-    and the transitions it takes from them; each state then needs a cofactor or two and an
-    enumeration of its few transitions, in place of a search per legal x'.
+        table = extract_table(solution, starts, chosen)
+        if table is not None:
+            return table
+    return walk(solution, starts, chosen)
+
+
+def walk(solution: Solution, starts: list[Valuation] | None = None,
+         chosen: ChosenTransitions | None = None) -> ExplicitStrategy:
+    """The explicit strategy of a realizable, complete Solution, listed in plain Python.
+
+    How: :func:`chosen_transitions` gives, for each memory j, the transitions the strategy
+    takes; each transition is one satisfying assignment of those BDDs, listed at once by
+    :func:`minterms` as packed keys (:class:`KeyLayout`). The states are then numbered in the
+    file's order: breadth first from the initial states, the successors of a state by
+    ascending inputs, a new state numbered when first met. ``starts`` and ``chosen``, when
+    given, are ``initial_states(solution)`` and its ``chosen_transitions``.
 
     Raises ``ValueError`` if the solution is not realizable or was stopped early.
     """
     if not (solution.realizable and solution.complete):
         raise ValueError("extract needs a complete solution of a realizable spec")
-    game, table = solution.game, solution.game.table
-    m = game.manager
-    order, env_vars = game.spec.variables, game.env_vars
-    starts = initial_states(solution)
-    chosen = chosen_transitions(solution, starts)
-    care = set(game.digits(env_vars, True)) | set(game.digits(game.sys_vars, True))
-    env_decode = _Decoder(table, env_vars)
-    step_decode = _Decoder(table, order)
+    if starts is None:
+        starts = initial_states(solution)
+    if chosen is None:
+        chosen = chosen_transitions(solution, starts)
+    layout = KeyLayout.of(solution)
+    decode = layout.decoder()
+    goals = len(chosen.parts)
+    split = layout.memory_offset
+    low = (1 << split) - 1
+    # What a target key (without memory) decodes to, once per key.
+    targets: dict[int, Decoded] = {}
+    # The moves of each state (its key with its memory): (packed inputs, target key with
+    # memory, the inputs).
+    moves: dict[int, list[tuple[int, int, tuple[bool | int, ...]]]] = {}
+    for j, (meet, miss) in enumerate(chosen.parts):
+        for part, memory in ((meet, (j + 1) % goals), (miss, j)):
+            for code in minterms(solution.game.manager, part, layout.weights):
+                target = code & low
+                decoded = targets.get(target)
+                if decoded is None:
+                    decoded = targets[target] = decode(target)
+                moves.setdefault((code >> split) | (j << split), []).append(
+                    (decoded[0], target | (memory << split), decoded[2]))
+    ids: dict[int, int] = {}
+    order: list[int] = []
 
-    ids: dict[State, int] = {}
-    queue: deque[tuple[Valuation, int]] = deque()
-    states: list[StrategyState] = []
+    def visit(key: int) -> int:
+        number = ids.get(key)
+        if number is None:
+            number = ids[key] = len(order)
+            order.append(key)
+        return number
+
+    initial = tuple(dict.fromkeys(visit(layout.key(values, 0)) for values in starts))
     transitions: list[StrategyTransition] = []
+    for source in order:  # the list grows while it is read: breadth first
+        number = ids[source]
+        for _, target, inputs in sorted(moves.get(source, ())):
+            transitions.append(StrategyTransition(number, inputs, visit(target)))
+    states = [StrategyState(k, decode(key & low)[1], key >> split)
+              for k, key in enumerate(order)]
+    return explicit_strategy(solution, initial, states, transitions)
 
-    def visit(values: Valuation, memory: int) -> int:
-        key = (_key(order, values), memory)
-        if key not in ids:
-            ids[key] = len(ids)
-            queue.append((values, memory))
-            states.append(StrategyState(ids[key], _json_values(order, values), memory))
-        return ids[key]
 
-    initial = tuple(dict.fromkeys(visit(v, 0) for v in starts))
-    while queue:
-        values, j = queue.popleft()
-        source = ids[(_key(order, values), j)]
-        steps: list[tuple[tuple[int, ...], Valuation, Valuation, int]] = []
-        for moves, memory in chosen.moves(table.assignment(values), j):
-            for bits in m.pick_iter(moves, care_vars=care):
-                inputs = env_decode(bits)
-                steps.append((_key(env_vars, inputs), inputs, step_decode(bits), memory))
-        # Successors in ascending order of the inputs: the numbers of new states depend on the
-        # order in which they are first met.
-        steps.sort(key=lambda item: item[0])
-        for _, inputs, step, memory in steps:
-            target = visit(step, memory)
-            transitions.append(
-                StrategyTransition(source, tuple(inputs[v.name] for v in env_vars), target)
-            )
-    return _explicit(solution, initial, states, transitions)
+Decoded = tuple[int, tuple[bool | int, ...], tuple[bool | int, ...]]
+"""A state key decoded: its environment values packed, its values, the environment's values."""
+
+
+@dataclass(frozen=True)
+class KeyLayout:
+    """A state's values and memory packed in one integer key: the first variable in spec
+    order is the most significant, each variable's code ``value - lo`` in its width, and the
+    memory above all values. The environment's next values (the inputs of a transition) are
+    packed the same way on their own, so packed inputs compare as the file orders them.
+
+    ``offsets[k]`` is where variable k's code sits in a key, ``input_offsets[k]`` where an
+    environment variable's sits in packed inputs. ``weights`` gives, for each BDD variable of
+    the game, what its value 1 adds to the pair (source key, target key) of a transition,
+    packed as ``source << memory_offset | target``."""
+
+    variables: tuple[Variable, ...]
+    offsets: tuple[int, ...]
+    input_offsets: dict[int, int]
+    memory_offset: int
+    bits: int
+    weights: dict[str, int]
+
+    @staticmethod
+    def of(solution: Solution) -> KeyLayout:
+        table = solution.game.table
+        variables = solution.game.spec.variables
+        widths = [len(table.digits(v.name)) for v in variables]
+        offsets, total = [], 0
+        for width in reversed(widths):
+            offsets.append(total)
+            total += width
+        offsets.reverse()
+        env = [k for k, v in enumerate(variables) if v in solution.game.env_vars]
+        input_offsets, at = {}, 0
+        for k in reversed(env):
+            input_offsets[k] = at
+            at += widths[k]
+        weights: dict[str, int] = {}
+        for k, variable in enumerate(variables):
+            for primed in (False, True):
+                digits = table.digits(variable.name, primed)
+                for position, digit in enumerate(digits):
+                    weight = 1 << (offsets[k] + len(digits) - 1 - position)
+                    weights[digit] = weight if primed else weight << total
+        memory_bits = (len(solution.game.sys_goals) - 1).bit_length()
+        return KeyLayout(variables, tuple(offsets), dict(sorted(input_offsets.items())), total,
+                         total + memory_bits, weights)
+
+    def key(self, values: Mapping[str, bool | int], memory: int) -> int:
+        code = memory << self.memory_offset
+        for variable, offset in zip(self.variables, self.offsets, strict=True):
+            code |= (int(values[variable.name]) - variable.lo) << offset
+        return code
+
+    def decoder(self) -> Callable[[int], Decoded]:
+        """A function of a state key: its packed environment values, its values in spec order
+        and the environment's among them (the inputs of a transition into the state)."""
+        fields = [(offset, (1 << v.bits) - 1, v.lo, v.is_bool)
+                  for v, offset in zip(self.variables, self.offsets, strict=True)]
+        env = list(self.input_offsets)
+        moves = [(self.offsets[k], (1 << self.variables[k].bits) - 1, at)
+                 for k, at in self.input_offsets.items()]
+
+        def decode(key: int) -> Decoded:
+            values = tuple(bool(key >> offset & mask) if is_bool else lo + (key >> offset & mask)
+                           for offset, mask, lo, is_bool in fields)
+            packed = 0
+            for offset, mask, at in moves:
+                packed |= (key >> offset & mask) << at
+            return packed, values, tuple(values[k] for k in env)
+
+        return decode
+
+
+def minterms(m: Manager, root: Node, weights: Mapping[str, int]) -> list[int]:
+    """Every satisfying assignment of ``root`` over the BDD variables of ``weights``, each as
+    the sum of the weights of its variables at 1, in no particular order.
+
+    The list of a node is made once for each digit it is reached at (its BDD is copied into
+    lists first, as ``mtdra.gr1.bulk`` does), so the work is about the size of the answer
+    times the few nodes that share each of its suffixes. Raises ``RuntimeError`` if ``root``
+    depends on a variable outside ``weights``."""
+    if root == m.false:
+        return []
+    levels, lows, highs, start = node_lists(m, root)
+    digits = sorted(weights, key=m.level_of_var)
+    position = {m.level_of_var(d): k for k, d in enumerate(digits)}
+    weight = [weights[d] for d in digits]
+    last = len(digits)
+    done: dict[tuple[int, int], list[int]] = {}
+    # An edge is 2 * node + c (see node_lists); edge 0 is true, edge 1 false.
+    todo = [(start, 0)]
+    while todo:
+        edge, k = todo[-1]
+        if (edge, k) in done:
+            todo.pop()
+            continue
+        node = edge >> 1
+        if edge == 1:
+            done[(edge, k)] = []
+        elif k == last:
+            if edge != 0:
+                raise RuntimeError("internal error: the relation depends on a digit outside "
+                                   "the game")
+            done[(edge, k)] = [0]
+        else:
+            if node != 0 and levels[node] not in position:
+                raise RuntimeError("internal error: the relation depends on a digit outside "
+                                   "the game")
+            tested = node != 0 and position[levels[node]] == k
+            zero, one = ((lows[node] ^ (edge & 1), highs[node] ^ (edge & 1)) if tested
+                         else (edge, edge))
+            missing = [(e, k + 1) for e in {zero, one} if (e, k + 1) not in done]
+            if missing:
+                todo.extend(missing)
+                continue
+            w = weight[k]
+            done[(edge, k)] = done[(zero, k + 1)] + [code + w for code in done[(one, k + 1)]]
+        todo.pop()
+    return done[(start, 0)]
+
+
+def node_lists(m: Manager, root: Node) -> tuple[list[int], list[int], list[int], int]:
+    """The BDD of ``root`` as lists: node 0 is the true constant; node k > 0 tests the
+    variable at ``level[k]`` and has the child edges ``low[k]`` and ``high[k]``. An edge is
+    ``2 * node + c``, c = 1 where it complements; the last item is the root's edge."""
+    true = m.true
+    index = {int(true): 0}
+    levels, lows, highs = [-1], [0], [0]
+    children: list[tuple[Node, Node]] = [(true, true)]
+
+    def regular(u: Node) -> Node:
+        return ~u if u.negated else u
+
+    todo = [regular(root)]
+    while todo:
+        u = todo.pop()
+        if int(u) in index:
+            continue
+        index[int(u)] = len(levels)
+        levels.append(u.level)
+        pair = (u.low, u.high)
+        children.append(pair)
+        lows.append(0)
+        highs.append(0)
+        for child in pair:
+            child = regular(child)
+            if int(child) not in index:
+                todo.append(child)
+
+    def edge(u: Node) -> int:
+        return 2 * index[int(regular(u))] + int(bool(u.negated))
+
+    for k in range(1, len(levels)):
+        low_child, high_child = children[k]
+        lows[k], highs[k] = edge(low_child), edge(high_child)
+    return levels, lows, highs, edge(root)
 
 
 @dataclass(frozen=True)
@@ -174,14 +360,10 @@ class ChosenTransitions:
     reached: tuple[Node, ...]
     parts: tuple[tuple[Node, Node], ...]
 
-    def moves(self, here: Mapping[str, bool], j: int) -> list[tuple[Node, int]]:
-        """The chosen transitions from the reached state ``here`` (its digits) with memory j,
-        as predicates of (x', y'), each with the memory after it."""
-        m = self.manager
-        following = (j + 1) % len(self.parts)
-        meet, miss = (m.let(here, part) for part in self.parts[j])
-        return [(node, memory) for node, memory in ((meet, following), (miss, j))
-                if node != m.false]
+    def count(self, digits: int) -> int:
+        """The number of transitions, the BDD variables of the game being ``digits``."""
+        return sum(int(self.manager.count(part, nvars=digits))
+                   for pair in self.parts for part in pair if part != self.manager.false)
 
 
 def chosen_transitions(solution: Solution, starts: list[Valuation]) -> ChosenTransitions:
@@ -244,35 +426,14 @@ def smallest_answers(manager: Manager, relation: Node, sys_next: list[str]) -> N
     return result
 
 
-class _Decoder:
-    """Values of next-step variables from a digit assignment (``pick_iter``'s dictionaries)."""
-
-    def __init__(self, table: VarTable, variables: tuple[Variable, ...]) -> None:
-        self._fields = [(v.name, v.is_bool, v.lo, table.digits(v.name, primed=True))
-                        for v in variables]
-
-    def __call__(self, bits: Mapping[str, bool]) -> Valuation:
-        values: Valuation = {}
-        for name, is_bool, lo, digits in self._fields:
-            code = 0
-            for digit in digits:
-                code = 2 * code + bits[digit]
-            values[name] = bool(code) if is_bool else lo + code
-        return values
-
-
-def _json_values(
-    order: tuple[Variable, ...], values: Mapping[str, bool | int]
-) -> tuple[bool | int, ...]:
-    return tuple(bool(values[v.name]) if v.is_bool else int(values[v.name]) for v in order)
-
-
-def _explicit(
+def explicit_strategy(
     solution: Solution,
     initial: tuple[int, ...],
     states: list[StrategyState],
     transitions: list[StrategyTransition],
 ) -> ExplicitStrategy:
+    """The ``ExplicitStrategy`` of a solution with these initial states, states and
+    transitions (in file order)."""
     spec = solution.game.spec
     goal_names = tuple(p.name for p in spec.parts_of(Side.GUARANTEE, Kind.LIVENESS))
     return ExplicitStrategy(
@@ -285,12 +446,8 @@ def _explicit(
         goals=goal_names,
         initial=initial,
         states=tuple(states),
-        transitions=tuple(sorted(transitions, key=lambda t: (t.source, _order(t.inputs)))),
+        transitions=tuple(transitions),
     )
-
-
-def _order(values: tuple[bool | int, ...]) -> tuple[int, ...]:
-    return tuple(int(v) for v in values)
 
 
 def strategy_variable(variable: Variable) -> StrategyVariable:
