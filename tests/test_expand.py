@@ -8,6 +8,7 @@ same error.
 
 from __future__ import annotations
 
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -77,3 +78,35 @@ def test_a_guard_is_compiled_once() -> None:
     values = [expander.const_bool(guard, {"i": i, "j": j}) for i in (1, 2) for j in (1, 2)]
     assert values == [True, False, True, True]
     assert len(expander._bool_fns) == 1
+
+
+def test_the_copies_of_a_quantifier_body_are_shared_and_the_same_as_fresh_ones(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    from mtdra.spec import parse_spec
+
+    # The singularity rule of the paper's one-hot spec: !a[k][l]' is expanded for every (i, j).
+    text = """
+spec sing
+sys a[1..4][1..3]
+guarantee G (exists i in 1..4, j in 1..3:
+               a[i][j]' & (forall k in 1..4, l in 1..3 if (k, l) != (i, j): !a[k][l]'))
+"""
+
+    def nodes(spec: object) -> tuple[int, int]:
+        """(nodes met walking every path, distinct nodes) of the spec's formulas."""
+        stack = [part.formula for part in spec.parts]  # type: ignore[attr-defined]
+        met, distinct = 0, set()
+        while stack:
+            node = stack.pop()
+            met += 1
+            distinct.add(id(node))
+            stack.extend(ast.children(node))
+        return met, len(distinct)
+
+    shared = parse_spec(text)
+    monkeypatch.setattr(Expander, "body", lambda self, body, binding: self.expand(body, binding))
+    fresh = parse_spec(text)
+    assert shared.parts == fresh.parts
+    met, distinct = nodes(shared)
+    assert distinct < met / 2
+    assert nodes(fresh)[1] == nodes(fresh)[0]

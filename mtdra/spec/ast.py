@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from enum import Enum
+from typing import assert_never
 
 from mtdra.errors import Span
 
@@ -196,6 +197,27 @@ Expr = (
     BoolConst | IntConst | Name | Index | Next | Not | Binary | Compare | Arith | Temporal | Until
     | Tuple | Quantifier
 )
+
+
+def children(e: Expr) -> tuple[Expr, ...]:
+    """The operands of a node, left to right (a quantifier's bounds, guard, then body)."""
+    # The common node types first, without the match: this runs for every node of every part.
+    if isinstance(e, Name | BoolConst | IntConst):
+        return ()
+    if isinstance(e, Binary | Compare | Arith | Until):
+        return (e.left, e.right)
+    if isinstance(e, Not | Next | Temporal):
+        return (e.arg,)
+    match e:
+        case Index(base=base, indices=indices):
+            return (base, *indices)
+        case Tuple(items=items):
+            return items
+        case Quantifier(binders=binders, guard=guard, body=body):
+            bounds = tuple(x for b in binders for x in (b.lo, b.hi))
+            return (*bounds, *(() if guard is None else (guard,)), body)
+        case _:
+            assert_never(e)
 
 
 @dataclass(frozen=True, slots=True)

@@ -67,6 +67,7 @@ class _Checker:
         self.defines: dict[str, ast.Define] = {}
         self.declared_at: dict[str, Span | None] = {}
         self.rewrites: list[str] = []
+        self.types: dict[int, tuple[ast.Expr, bool]] = {}
 
     def run(self) -> Checked:
         for stmt in self.tree.statements:
@@ -232,7 +233,18 @@ class _Checker:
             raise owner_error
 
     def type_of(self, e: ast.Expr, *, expect_bool: bool | None = None) -> bool:
-        """Return True for a boolean expression, False for an integer one; check literals."""
+        """Return True for a boolean expression, False for an integer one; check literals.
+        Each node is checked once: the expander shares the copies of a quantifier's body."""
+        hit = self.types.get(id(e))
+        if hit is None:
+            # The node is kept in the value so that its id stays valid.
+            hit = self.types[id(e)] = (e, self._type_of(e))
+        result = hit[1]
+        if expect_bool is not None and result != expect_bool:
+            raise SpecError(f"expected {_a(expect_bool)}, found {_a(result)}", e.span)
+        return result
+
+    def _type_of(self, e: ast.Expr) -> bool:
         result: bool
         match e:
             case ast.BoolConst():
@@ -272,8 +284,6 @@ class _Checker:
                 raise AssertionError("expanded formulas have no arrays, tuples or quantifiers")
             case _:
                 assert_never(e)
-        if expect_bool is not None and result != expect_bool:
-            raise SpecError(f"expected {_a(expect_bool)}, found {_a(result)}", e.span)
         return result
 
     def literal_in_domain(self, var_side: ast.Expr, lit_side: ast.Expr) -> None:
@@ -402,35 +412,21 @@ def _conjuncts(f: ast.Expr) -> Iterator[ast.Expr]:
             yield e
 
 
-def _children(e: ast.Expr) -> tuple[ast.Expr, ...]:
-    # The common node types first, without the match: this runs for every node of every part.
-    if isinstance(e, ast.Name | ast.BoolConst | ast.IntConst):
-        return ()
-    if isinstance(e, ast.Binary | ast.Compare | ast.Arith | ast.Until):
-        return (e.left, e.right)
-    if isinstance(e, ast.Not | ast.Next | ast.Temporal):
-        return (e.arg,)
-    match e:
-        case ast.Index(base=base, indices=indices):
-            return (base, *indices)
-        case ast.Tuple(items=items):
-            return items
-        case ast.Quantifier(binders=binders, guard=guard, body=body):
-            bounds = tuple(x for b in binders for x in (b.lo, b.hi))
-            return (*bounds, *(() if guard is None else (guard,)), body)
-        case _:
-            assert_never(e)
-
-
 def _walk(e: ast.Expr, under_next: bool = False) -> Iterator[tuple[ast.Expr, bool]]:
     """Every node, parents before children and left to right, with whether it stands under a
-    ``Next``. Iterative: nested generators would cost one step per level for every node."""
+    ``Next``; a node met again in the same position (a copy shared by the expander) is not
+    walked again. Iterative: nested generators would cost one step per level for every
+    node."""
     stack = [(e, under_next)]
+    seen: set[tuple[int, bool]] = set()
     while stack:
         node, below = stack.pop()
+        if (id(node), below) in seen:
+            continue
+        seen.add((id(node), below))
         yield node, below
         inner = below or isinstance(node, ast.Next)
-        stack.extend((child, inner) for child in reversed(_children(node)))
+        stack.extend((child, inner) for child in reversed(ast.children(node)))
 
 
 def _names(e: ast.Expr) -> Iterator[str]:

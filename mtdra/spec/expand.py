@@ -68,6 +68,8 @@ class Expander:
         self.defines = defines
         self._int_fns: dict[int, tuple[ast.Expr, _Fn | None]] = {}
         self._bool_fns: dict[int, tuple[ast.Expr, _Fn | None]] = {}
+        self._names: dict[int, tuple[ast.Expr, tuple[str, ...]]] = {}
+        self._bodies: dict[tuple[int, tuple[int | None, ...]], ast.Expr] = {}
 
     # -- compile-time integers (indices, ranges, guards) --------------------------------------
     #
@@ -308,10 +310,29 @@ class Expander:
         for binding in self.bindings(q.binders, env):
             if q.guard is not None and not self.const_bool(q.guard, binding):
                 continue
-            terms.append(self.expand(q.body, binding))
+            terms.append(self.body(q.body, binding))
         if not terms:
             return ast.BoolConst(is_forall, q.span)
         return _balanced(op, terms, q.span)
+
+    def body(self, body: ast.Expr, binding: Mapping[str, int]) -> ast.Expr:
+        """``expand(body, binding)``, made once for each value of the indices the body reads
+        and shared after that.
+
+        The paper's singularity rule ``exists i, j: a[i][j]' & (forall k, l if (k, l) !=
+        (i, j): !a[k][l]')`` expands ``!a[k][l]'`` for every (i, j) and (k, l): 2,256 times
+        over 48 values of (k, l). Shared, each later pass over the formulas (the checks, the
+        compilation to BDDs, the rewrite of exclusive groups) sees each copy once."""
+        hit = self._names.get(id(body))
+        if hit is None:
+            # Every name in the body, indices or not: a value the body does not read only costs
+            # a miss. The node is kept in the value so that its id stays valid.
+            hit = self._names[id(body)] = (body, _names_in(body))
+        key = (id(body), tuple(binding.get(name) for name in hit[1]))
+        expanded = self._bodies.get(key)
+        if expanded is None:
+            expanded = self._bodies[key] = self.expand(body, binding)
+        return expanded
 
     def bindings(self, binders: tuple[ast.Binder, ...],
                  env: Mapping[str, int]) -> list[dict[str, int]]:
@@ -338,6 +359,19 @@ class Expander:
         if close:
             message += f" (did you mean '{close[0]}'?)"
         return SpecError(message, span)
+
+
+def _names_in(expr: ast.Expr) -> tuple[str, ...]:
+    """The distinct names read anywhere in ``expr``, in order of first appearance."""
+    names: dict[str, None] = {}
+    stack = [expr]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, ast.Name):
+            names[node.name] = None
+        else:
+            stack.extend(reversed(ast.children(node)))
+    return tuple(names)
 
 
 def _balanced(op: ast.BinOp, terms: list[ast.Expr], span: Span | None) -> ast.Expr:
