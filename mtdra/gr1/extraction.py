@@ -351,13 +351,11 @@ def node_lists(m: Manager, root: Node) -> tuple[list[int], list[int], list[int],
 
 @dataclass(frozen=True)
 class ChosenTransitions:
-    """The transitions the explicit strategy takes, for each memory j: ``reached[j]`` the states
-    it reaches with memory j, and ``parts[j]`` its transitions from them, as predicates of
-    (s, x', y'): those that meet J_s^j (the memory becomes j+1 mod n), then the others (it
-    stays j)."""
+    """The transitions the explicit strategy takes from the states it reaches, for each
+    memory j: ``parts[j]``, as predicates of (s, x', y'), holds those that meet J_s^j (the
+    memory becomes j+1 mod n), then the others (it stays j)."""
 
     manager: Manager
-    reached: tuple[Node, ...]
     parts: tuple[tuple[Node, Node], ...]
 
     def count(self, digits: int) -> int:
@@ -406,7 +404,7 @@ def chosen_transitions(solution: Solution, starts: list[Valuation]) -> ChosenTra
                 found[memory] |= game.table.unprime(m.exist(current, part))
         frontier = [found[k] & ~reached[k] for k in range(goals)]
         reached = [reached[k] | frontier[k] for k in range(goals)]
-    return ChosenTransitions(m, tuple(reached), tuple(zip(meet, miss, strict=True)))
+    return ChosenTransitions(m, tuple(zip(meet, miss, strict=True)))
 
 
 def smallest_answers(manager: Manager, relation: Node, sys_next: list[str]) -> Node:
