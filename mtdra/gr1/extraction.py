@@ -98,10 +98,12 @@ def _key(order: tuple[Variable, ...], values: Mapping[str, bool | int]) -> tuple
     return tuple(int(values[v.name]) for v in order)
 
 
-SMALL = 30_000
+SMALL = 12_000
 """Strategies of at most this many transitions are listed in plain Python (:func:`walk`);
-larger ones in bulk with numpy arrays (``mtdra.gr1.bulk``), whose import alone costs about
-0.06 s and 15 MiB, more than listing a 16 x 16 grid's 8,453 transitions."""
+larger ones in bulk with numpy arrays (``mtdra.gr1.bulk``). Listing and writing took, in one
+process (numpy imported): 16 x 16, 8,453 transitions, 0.058 s against 0.012 s; 24 x 24,
+30,903 transitions, 0.237 s against 0.037 s; about 7 and 1 microseconds a transition. Importing
+numpy costs 0.06 to 0.1 s and 15 MiB, so the two ways break even near 10,000 to 15,000."""
 
 
 def extract(solution: Solution) -> ExplicitStrategy:
