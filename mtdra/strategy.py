@@ -175,13 +175,6 @@ def json_chunks(head: dict[str, Any], states: Iterable[str],
     yield "\n}\n"
 
 
-def item_template(keys: list[str], placeholders: list[str], depth: int) -> str:
-    """A JSON object of (already quoted) keys as :func:`_object_at` lays it out, with the
-    ``%`` placeholders in place of the values (and any ``%`` of a key doubled)."""
-    return _object_at([key.replace("%", "%%") for key in keys], tuple(placeholders), depth,
-                      raw=True)
-
-
 def item_templates(variables: Sequence[StrategyVariable]) -> tuple[str, str]:
     """The ``%`` templates of a state item (id, the values, memory) and of a transition item
     (from, the inputs, to) of a strategy of ``variables``, as the file lays them out:
@@ -189,10 +182,10 @@ def item_templates(variables: Sequence[StrategyVariable]) -> tuple[str, str]:
     names = [json.dumps(v.name) for v in variables]
     marks = ["%s" if v.is_bool else "%d" for v in variables]
     env = [k for k, v in enumerate(variables) if v.owner == "env"]
-    state_item = ('  {\n   "id": %d,\n   "values": ' + item_template(names, marks, 4)
+    state_item = ('  {\n   "id": %d,\n   "values": ' + _object_template(names, marks)
                   + ',\n   "memory": %d\n  }')
     move_item = ('  {\n   "from": %d,\n   "inputs": '
-                 + item_template([names[k] for k in env], [marks[k] for k in env], 4)
+                 + _object_template([names[k] for k in env], [marks[k] for k in env])
                  + ',\n   "to": %d\n  }')
     return state_item, move_item
 
@@ -228,23 +221,15 @@ def _item_values(first: list[int], values: list[tuple[Value, ...]], last: list[i
     return list(chain.from_iterable(zip(*columns, strict=True)))
 
 
-def _object_at(keys: list[str], values: tuple[Any, ...], depth: int, raw: bool = False) -> str:
-    """A JSON object of (already quoted) keys and values as ``json.dumps(indent=1)`` writes it
-    at ``depth`` spaces of indentation; with ``raw`` the values are text put in as they are."""
+def _object_template(keys: list[str], placeholders: list[str]) -> str:
+    """A JSON object of (already quoted) keys, with the ``%`` placeholders in place of the
+    values (and any ``%`` of a key doubled), as ``json.dumps(indent=1)`` lays it out at four
+    spaces of indentation."""
     if not keys:
         return "{}"
-    pad = " " * depth
-    items = ",\n".join(f"{pad}{key}: {value if raw else _scalar(value)}"
-                        for key, value in zip(keys, values, strict=True))
-    return "{\n" + items + "\n" + " " * (depth - 1) + "}"
-
-
-def _scalar(value: Value) -> str:
-    if value is True:
-        return "true"
-    if value is False:
-        return "false"
-    return str(int(value))
+    items = ",\n".join(f"    {key.replace('%', '%%')}: {mark}"
+                        for key, mark in zip(keys, placeholders, strict=True))
+    return "{\n" + items + "\n   }"
 
 
 def write_output(path: str | Path, text: str) -> None:

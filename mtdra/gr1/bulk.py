@@ -53,7 +53,6 @@ KEY_BITS = 62
 """A state's packed values and memory must fit in this many bits (int64, kept non-negative)."""
 
 
-
 @dataclass(frozen=True)
 class StrategyTable:
     """An explicit strategy as arrays: ``values[k]`` the values of state k in spec order
@@ -140,7 +139,8 @@ def _rows(columns: list[Ints], flags: list[bool]) -> Callable[[int, int], list[o
 
 
 def _inputs(layout: KeyLayout, targets: Ints) -> Ints:
-    """The packed inputs of transitions from their target keys (``KeyLayout.inputs``)."""
+    """The packed inputs of transitions from their target keys (as ``KeyLayout.decoder`` packs
+    them for one key)."""
     packed = np.zeros(len(targets), np.int64)
     for k, at in layout.input_offsets.items():
         mask = (1 << layout.variables[k].bits) - 1

@@ -122,8 +122,7 @@ def strategy_of(solution: Solution) -> ExplicitStrategy | StrategyTable:
         raise ValueError("extract needs a complete solution of a realizable spec")
     starts = initial_states(solution)
     chosen = chosen_transitions(solution, starts)
-    layout = KeyLayout.of(solution)
-    if chosen.count(len(layout.weights)) > SMALL:
+    if chosen.count() > SMALL:
         from mtdra.gr1.bulk import extract_table
 
         table = extract_table(solution, starts, chosen)
@@ -186,7 +185,8 @@ def walk(solution: Solution, starts: list[Valuation] | None = None,
         number = ids[source]
         for _, target, inputs in sorted(moves.get(source, ())):
             transitions.append(StrategyTransition(number, inputs, visit(target)))
-    states = [StrategyState(k, decode(key & low)[1], key >> split)
+    # Every state but the initial ones was met as a target, and decoded then.
+    states = [StrategyState(k, (targets.get(key & low) or decode(key & low))[1], key >> split)
               for k, key in enumerate(order)]
     return explicit_strategy(solution, initial, states, transitions)
 
@@ -298,10 +298,11 @@ def minterms(m: Manager, root: Node, weights: Mapping[str, int]) -> list[int]:
                                    "the game")
             done[(edge, k)] = [0]
         else:
-            if node != 0 and levels[node] not in position:
+            at = position.get(levels[node], -1) if node != 0 else None
+            if at == -1:
                 raise RuntimeError("internal error: the relation depends on a digit outside "
                                    "the game")
-            tested = node != 0 and position[levels[node]] == k
+            tested = at == k
             zero, one = ((lows[node] ^ (edge & 1), highs[node] ^ (edge & 1)) if tested
                          else (edge, edge))
             missing = [(e, k + 1) for e in {zero, one} if (e, k + 1) not in done]
@@ -359,11 +360,13 @@ class ChosenTransitions:
 
     manager: Manager
     parts: tuple[tuple[Node, Node], ...]
+    digits: int
+    """The number of BDD variables of the game, current and next."""
 
-    def count(self, digits: int) -> int:
-        """The number of transitions, the BDD variables of the game being ``digits``."""
-        return sum(int(self.manager.count(part, nvars=digits))
-                   for pair in self.parts for part in pair if part != self.manager.false)
+    def count(self) -> int:
+        """The number of transitions."""
+        return sum(int(self.manager.count(part, nvars=self.digits))
+                   for pair in self.parts for part in pair)
 
 
 def chosen_transitions(solution: Solution, starts: list[Valuation]) -> ChosenTransitions:
@@ -406,7 +409,7 @@ def chosen_transitions(solution: Solution, starts: list[Valuation]) -> ChosenTra
                 found[memory] |= game.table.unprime(m.exist(current, part))
         frontier = [found[k] & ~reached[k] for k in range(goals)]
         reached = [reached[k] | frontier[k] for k in range(goals)]
-    return ChosenTransitions(m, tuple(zip(meet, miss, strict=True)))
+    return ChosenTransitions(m, tuple(zip(meet, miss, strict=True)), 2 * len(current))
 
 
 def smallest_answers(manager: Manager, relation: Node, sys_next: list[str]) -> Node:

@@ -220,6 +220,19 @@ def children(e: Expr) -> tuple[Expr, ...]:
             assert_never(e)
 
 
+def names_in(expr: Expr) -> tuple[str, ...]:
+    """The distinct names read anywhere in ``expr``, in order of first appearance."""
+    names: dict[str, None] = {}
+    stack = [expr]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, Name):
+            names[node.name] = None
+        else:
+            stack.extend(reversed(children(node)))
+    return tuple(names)
+
+
 @dataclass(frozen=True, slots=True)
 class BoolType:
     """The type ``bool``."""

@@ -133,7 +133,7 @@ class _Checker:
 
         def visit(name: str, path: list[str]) -> None:
             state[name] = 1
-            for used in _names(self.defines[name].body):
+            for used in ast.names_in(self.defines[name].body):
                 if used not in self.defines:
                     continue
                 if state.get(used) == 1:
@@ -427,12 +427,6 @@ def _walk(e: ast.Expr, under_next: bool = False) -> Iterator[tuple[ast.Expr, boo
         yield node, below
         inner = below or isinstance(node, ast.Next)
         stack.extend((child, inner) for child in reversed(ast.children(node)))
-
-
-def _names(e: ast.Expr) -> Iterator[str]:
-    for node, _ in _walk(e):
-        if isinstance(node, ast.Name):
-            yield node.name
 
 
 def _has_temporal(e: ast.Expr) -> bool:

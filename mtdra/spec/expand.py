@@ -327,7 +327,7 @@ class Expander:
         if hit is None:
             # Every name in the body, indices or not: a value the body does not read only costs
             # a miss. The node is kept in the value so that its id stays valid.
-            hit = self._names[id(body)] = (body, _names_in(body))
+            hit = self._names[id(body)] = (body, ast.names_in(body))
         key = (id(body), tuple(binding.get(name) for name in hit[1]))
         expanded = self._bodies.get(key)
         if expanded is None:
@@ -359,19 +359,6 @@ class Expander:
         if close:
             message += f" (did you mean '{close[0]}'?)"
         return SpecError(message, span)
-
-
-def _names_in(expr: ast.Expr) -> tuple[str, ...]:
-    """The distinct names read anywhere in ``expr``, in order of first appearance."""
-    names: dict[str, None] = {}
-    stack = [expr]
-    while stack:
-        node = stack.pop()
-        if isinstance(node, ast.Name):
-            names[node.name] = None
-        else:
-            stack.extend(reversed(ast.children(node)))
-    return tuple(names)
 
 
 def _balanced(op: ast.BinOp, terms: list[ast.Expr], span: Span | None) -> ast.Expr:
