@@ -29,6 +29,25 @@ manager is made: 7 ms and 7.7 MiB before the first BDD, which is most of a 16 x 
 solve time. CUDD doubles the table whenever its hit rate is above 30%, so large games get the
 larger table anyway: 64 x 64 and 128 x 128 solve as fast as with the default."""
 
+CUDD_MEMORY_ESTIMATE = 2**26
+"""Bytes of memory CUDD is told to expect when the manager is made (dd's default: 1 GiB). It is
+no limit: CUDD's hard limit stays unset. CUDD derives from it:
+
+* the length of its death row (nodes freed lately, kept a while for reuse): at 1 GiB a million
+  entries, 8 MiB cleared when the manager is made, 4 to 6 ms of every run, most of a
+  16 x 16 verdict's build; at 64 MiB 65,536 entries;
+* a reserve set aside for running out of memory (a sixty-fourth);
+* a soft bound (nine tenths), above which it collects garbage more eagerly;
+* the unique table's fast-growth bound, set back to the default's (:data:`CUDD_LOOSE_UP_TO`).
+
+Measured against the default (fresh runs side by side): the 16 x 16 verdict 31.0 -> 24.7 MiB
+peak memory; 64 x 64 and 128 x 128 as fast as before within the noise, peak memory of their
+synthesis 173 -> 164 MiB and 876 -> 889 MiB."""
+
+CUDD_LOOSE_UP_TO = 6_710_886
+"""The bound CUDD derives from 1 GiB (a fifth of that many nodes): below this many slots the
+unique table grows as soon as it is full enough."""
+
 
 def make_manager(backend: str = "cudd", *, reorder: bool = False) -> Manager:
     """Return a fresh BDD manager of the named backend.
@@ -41,7 +60,9 @@ def make_manager(backend: str = "cudd", *, reorder: bool = False) -> Manager:
         _import_dd()
         import dd.cudd
 
-        manager = dd.cudd.BDD(initial_cache_size=CUDD_INITIAL_CACHE)
+        manager = dd.cudd.BDD(memory_estimate=CUDD_MEMORY_ESTIMATE,
+                              initial_cache_size=CUDD_INITIAL_CACHE)
+        manager.configure(loose_up_to=CUDD_LOOSE_UP_TO)
     elif backend == "autoref":
         _import_dd()
         import dd.autoref
