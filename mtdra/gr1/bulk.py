@@ -28,6 +28,7 @@ import numpy as np
 import numpy.typing as npt
 
 from mtdra.gr1.extraction import (
+    OUTSIDE_THE_GAME,
     ChosenTransitions,
     KeyLayout,
     chosen_transitions,
@@ -174,16 +175,14 @@ def extract_table(solution: Solution, starts: list[Valuation] | None = None,
     if chosen is None:
         chosen = chosen_transitions(solution, starts)
     m = solution.game.manager
-    goals = len(chosen.parts)
     split = layout.memory_offset
     low = (1 << split) - 1
     weights = {digit: (w >> split, w & low) for digit, w in layout.weights.items()}
     pieces = []
-    for j, (meet, miss) in enumerate(chosen.parts):
-        for part, memory in ((meet, (j + 1) % goals), (miss, j)):
-            source, target = _assignments(m, part, weights)
-            pieces.append((source | (j << split), _inputs(layout, target),
-                           target | (memory << split)))
+    for j, part, memory in chosen.pieces():
+        source, target = _assignments(m, part, weights)
+        pieces.append((source | (j << split), _inputs(layout, target),
+                       target | (memory << split)))
     source = np.concatenate([p[0] for p in pieces])
     inputs = np.concatenate([p[1] for p in pieces])
     target = np.concatenate([p[2] for p in pieces])
@@ -218,7 +217,7 @@ def _assignments(m: Manager, relation: Node, weights: dict[str, tuple[int, int]]
         source = np.concatenate([source[keep0], source[keep1] + w_source])
         target = np.concatenate([target[keep0], target[keep1] + w_target])
     if np.any(edges != 0):
-        raise RuntimeError("internal error: the relation depends on a digit outside the game")
+        raise RuntimeError(OUTSIDE_THE_GAME)
     return source, target
 
 

@@ -19,7 +19,7 @@ lies in W, so the ring argument of the paper applies at every step.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -152,7 +152,6 @@ def walk(solution: Solution, starts: list[Valuation] | None = None,
         chosen = chosen_transitions(solution, starts)
     layout = KeyLayout.of(solution)
     decode = layout.decoder()
-    goals = len(chosen.parts)
     split = layout.memory_offset
     low = (1 << split) - 1
     # What a target key (without memory) decodes to, once per key.
@@ -160,15 +159,14 @@ def walk(solution: Solution, starts: list[Valuation] | None = None,
     # The moves of each state (its key with its memory): (packed inputs, target key with
     # memory, the inputs).
     moves: dict[int, list[tuple[int, int, tuple[bool | int, ...]]]] = {}
-    for j, (meet, miss) in enumerate(chosen.parts):
-        for part, memory in ((meet, (j + 1) % goals), (miss, j)):
-            for code in minterms(solution.game.manager, part, layout.weights):
-                target = code & low
-                decoded = targets.get(target)
-                if decoded is None:
-                    decoded = targets[target] = decode(target)
-                moves.setdefault((code >> split) | (j << split), []).append(
-                    (decoded[0], target | (memory << split), decoded[2]))
+    for j, part, memory in chosen.pieces():
+        for code in minterms(solution.game.manager, part, layout.weights):
+            target = code & low
+            decoded = targets.get(target)
+            if decoded is None:
+                decoded = targets[target] = decode(target)
+            moves.setdefault((code >> split) | (j << split), []).append(
+                (decoded[0], target | (memory << split), decoded[2]))
     ids: dict[int, int] = {}
     order: list[int] = []
 
@@ -266,6 +264,10 @@ class KeyLayout:
         return decode
 
 
+OUTSIDE_THE_GAME = "internal error: the relation depends on a digit outside the game"
+"""What listing a strategy's transitions raises if a BDD reads a digit that is not the game's."""
+
+
 def minterms(m: Manager, root: Node, weights: Mapping[str, int]) -> list[int]:
     """Every satisfying assignment of ``root`` over the BDD variables of ``weights``, each as
     the sum of the weights of its variables at 1, in no particular order.
@@ -294,14 +296,12 @@ def minterms(m: Manager, root: Node, weights: Mapping[str, int]) -> list[int]:
             done[(edge, k)] = []
         elif k == last:
             if edge != 0:
-                raise RuntimeError("internal error: the relation depends on a digit outside "
-                                   "the game")
+                raise RuntimeError(OUTSIDE_THE_GAME)
             done[(edge, k)] = [0]
         else:
             at = position.get(levels[node], -1) if node != 0 else None
             if at == -1:
-                raise RuntimeError("internal error: the relation depends on a digit outside "
-                                   "the game")
+                raise RuntimeError(OUTSIDE_THE_GAME)
             tested = at == k
             zero, one = ((lows[node] ^ (edge & 1), highs[node] ^ (edge & 1)) if tested
                          else (edge, edge))
@@ -367,6 +367,14 @@ class ChosenTransitions:
         """The number of transitions."""
         return sum(int(self.manager.count(part, nvars=self.digits))
                    for pair in self.parts for part in pair)
+
+    def pieces(self) -> Iterator[tuple[int, Node, int]]:
+        """Each part with the memory before and after its transitions: (j, the transitions
+        that meet J_s^j, j+1 mod n), then (j, the others, j), for each memory j."""
+        goals = len(self.parts)
+        for j, (meet, miss) in enumerate(self.parts):
+            yield j, meet, (j + 1) % goals
+            yield j, miss, j
 
 
 def chosen_transitions(solution: Solution, starts: list[Valuation]) -> ChosenTransitions:
