@@ -11,8 +11,10 @@ import argparse
 import sys
 from collections.abc import Callable, Sequence
 from importlib import import_module
+from typing import NoReturn
 
 from mtdra.errors import MtdraError
+from mtdra.process import run_program
 
 EXIT_OK = 0
 EXIT_NEGATIVE = 1
@@ -73,5 +75,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     return run(args.func, args)
 
 
+def console() -> NoReturn:
+    """The ``mtdra`` program: ``main`` on the command line's arguments, started and ended as
+    ``mtdra.process`` describes."""
+    run_program(main)
+
+
 if __name__ == "__main__":
-    raise SystemExit(main())
+    console()

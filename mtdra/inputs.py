@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from mtdra.process import input_read
 from mtdra.spec import GR1Spec, Semantics, parse_spec, read_source
 
 SCENARIO_SUFFIXES = (".yaml", ".yml")
@@ -25,9 +26,13 @@ def spec_text(path: str | Path) -> str:
 
 
 def load_spec_or_scenario(path: str | Path) -> GR1Spec:
+    """The checked spec of ``path``. For the programs this is the end of starting up
+    (``mtdra.process.input_read``)."""
     name = str(path)
     label = f"<generated from {name}>" if is_scenario(path) else name
-    return parse_spec(spec_text(path), label)
+    spec = parse_spec(spec_text(path), label)
+    input_read()
+    return spec
 
 
 def default_semantics(path: str | Path) -> Semantics:

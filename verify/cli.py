@@ -20,9 +20,10 @@ import json
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import TypeVar
+from typing import NoReturn, TypeVar
 
 from mtdra.errors import InputError, MtdraError, Span
+from mtdra.process import input_read, run_program
 from mtdra.spec.gr1spec import GR1Spec, InitMode
 from verify.objective import ObjectiveResult, check_objective
 from verify.report import CheckResult
@@ -73,6 +74,7 @@ def run(args: argparse.Namespace) -> int:
     strategy_path = Path(args.strategy)
     spec_path = None if args.spec is None else Path(args.spec)
     data, spec = load_strategy(strategy_path, spec_path, InitMode(args.init))
+    input_read()
     where = str(strategy_path)
     if isinstance(data, dict) and data.get("format") == SYMBOLIC_FORMAT:
         if getattr(args, "scenario", None) is not None:
@@ -251,5 +253,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_VERIFIED
 
 
+def console() -> NoReturn:
+    """The ``mtdra-verify`` program: ``main`` on the command line's arguments, started and
+    ended as ``mtdra.process`` describes."""
+    run_program(main)
+
+
 if __name__ == "__main__":
-    raise SystemExit(main())
+    console()

@@ -130,22 +130,24 @@ class _Checker:
 
     def check_define_cycles(self) -> None:
         state: dict[str, int] = {}  # 1 = on the current path, 2 = done
-
-        def visit(name: str, path: list[str]) -> None:
-            state[name] = 1
-            for used in ast.names_in(self.defines[name].body):
-                if used not in self.defines:
-                    continue
-                if state.get(used) == 1:
-                    cycle = " -> ".join([*path[path.index(used):], used])
-                    raise SpecError(f"define cycle: {cycle}", self.defines[used].span)
-                if used not in state:
-                    visit(used, [*path, used])
-            state[name] = 2
-
         for name in self.defines:
             if name not in state:
-                visit(name, [name])
+                self._visit_define(name, [name], state)
+
+    def _visit_define(self, name: str, path: list[str], state: dict[str, int]) -> None:
+        # A method, not a function nested in check_define_cycles: a nested function that calls
+        # itself is a reference cycle, which would keep the checker and the whole syntax tree
+        # alive until the garbage collector next runs.
+        state[name] = 1
+        for used in ast.names_in(self.defines[name].body):
+            if used not in self.defines:
+                continue
+            if state.get(used) == 1:
+                cycle = " -> ".join([*path[path.index(used):], used])
+                raise SpecError(f"define cycle: {cycle}", self.defines[used].span)
+            if used not in state:
+                self._visit_define(used, [*path, used], state)
+        state[name] = 2
 
     # -- parts ---------------------------------------------------------------------------------
 
