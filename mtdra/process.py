@@ -1,6 +1,6 @@
 """How mtdra's command-line programs start and end.
 
-A short run is mostly fixed cost: of the 0.13 s a 16 x 16 verdict took, the solve was 0.025 s.
+A short run is mostly fixed cost: of the 0.14 s a 16 x 16 verdict took, the solve was 0.025 s.
 Two parts of that fixed cost are the interpreter's own housekeeping, which a program that runs
 once and exits does not need:
 
@@ -21,9 +21,9 @@ once and exits does not need:
   ``with`` blocks).
 
 Measured on the 16 x 16 verdict (``mtdra synth grid16.gr1``), 50 fresh runs of each,
-interleaved, medians: 153 ms with neither, 131 ms with the collector's change alone, 130 ms
-with the quick exit alone, 124 ms with both (the host was busy; an earlier run gave 134, 121,
-117 and 114 ms).
+interleaved, medians: 155 ms with neither, 135 ms with the collector's change alone, 129 ms
+with the quick exit alone, 128 ms with both; the code before this module, 152 ms. (The host
+was busy; an earlier run of the code before and after gave 144 and 117 ms.)
 
 Only the programs' entry points use this; ``main(argv)``, which the tests call in their own
 process, does neither, and :func:`input_read` does nothing there.
