@@ -289,6 +289,7 @@ class _Builder:
         self.pending: deque[tuple[Valuation, int]] = deque()
         self.steps: dict[int, CounterStep] = {}
         self.order = game.spec.variables
+        self.targets: dict[tuple[int, int, int, int], Node] = {}
 
     def key(self, values: Mapping[str, Value], memory: int) -> tuple[tuple[int, ...], int]:
         return tuple(int(values[v.name]) for v in self.order), memory
@@ -316,16 +317,28 @@ class _Builder:
                 iterates = rings.x[k][j][i]
                 for level, x in enumerate(iterates):
                     if table.restrict(x, values) == m.true:
-                        lower = iterates[level - 1] if level > 0 else m.false
-                        avoid = ~self.game.sys_goals[j] | table.prime(rings.z_below[k])
-                        progress = self.game.env_goals[i] | table.prime(lower)
-                        return avoid & table.prime(y) & progress
+                        return self._ring_target(k, j, i, level)
         raise RuntimeError(f"internal error: {values} is not in the environment's region")
+
+    def _ring_target(self, k: int, j: int, i: int, level: int) -> Node:
+        """What the environment forces from the states of ring (k, j, i, level), made once
+        per ring: many states share a ring, and the three renamings cost more than the rest
+        of a state's step."""
+        key = (k, j, i, level)
+        if key not in self.targets:
+            m, table, rings = self.game.manager, self.table, self.rings
+            iterates = rings.x[k][j][i]
+            lower = iterates[level - 1] if level > 0 else m.false
+            avoid = ~self.game.sys_goals[j] | table.prime(rings.z_below[k])
+            progress = self.game.env_goals[i] | table.prime(lower)
+            self.targets[key] = avoid & table.prime(rings.y[k][j]) & progress
+        return self.targets[key]
 
     def run(self) -> None:
         game, table, m = self.game, self.table, self.game.manager
         env_vars, sys_vars = game.env_vars, game.sys_vars
         n_goals = len(game.env_goals)
+        sys_next = game.digits(sys_vars, True)
         while self.pending:
             values, i = self.pending.popleft()
             sid = self.ids[self.key(values, i)]
@@ -336,7 +349,6 @@ class _Builder:
             edges: list[tuple[tuple[Value, ...], tuple[Value, ...], int]] = []
             chosen: tuple[Value, ...] | None = None
             if self.semantics is Semantics.MEALY:
-                sys_next = game.digits(sys_vars, True)
                 forced = env_moves & m.forall(sys_next, ~sys_moves | target)
                 inputs = table.pick(forced, env_vars, primed=True)
                 if inputs is None:
