@@ -27,26 +27,13 @@ CUDD_INITIAL_CACHE = 2**16
 """Slots of CUDD's computed table at the start. CUDD's default, 2**18 slots, is filled when the
 manager is made: 7 ms and 7.7 MiB before the first BDD, which is most of a 16 x 16 verdict's
 solve time. CUDD doubles the table whenever its hit rate is above 30%, so large games get the
-larger table anyway: 64 x 64 and 128 x 128 solve as fast as with the default."""
+larger table anyway: 64 x 64 and 128 x 128 solve as fast as with the default.
 
-CUDD_MEMORY_ESTIMATE = 2**26
-"""Bytes of memory CUDD is told to expect when the manager is made (dd's default: 1 GiB). It is
-no limit: CUDD's hard limit stays unset. CUDD derives from it:
-
-* the length of its death row (nodes freed lately, kept a while for reuse): at 1 GiB a million
-  entries, 8 MiB cleared when the manager is made, 4 to 6 ms of every run, most of a
-  16 x 16 verdict's build; at 64 MiB 65,536 entries;
-* a reserve set aside for running out of memory (a sixty-fourth);
-* a soft bound (nine tenths), above which it collects garbage more eagerly;
-* the unique table's fast-growth bound, set back to the default's (:data:`CUDD_LOOSE_UP_TO`).
-
-Measured against the default (fresh runs side by side): the 16 x 16 verdict 31.0 -> 24.7 MiB
-peak memory; 64 x 64 and 128 x 128 as fast as before within the noise, peak memory of their
-synthesis 173 -> 164 MiB and 876 -> 889 MiB."""
-
-CUDD_LOOSE_UP_TO = 6_710_886
-"""The bound CUDD derives from 1 GiB (a fifth of that many nodes): below this many slots the
-unique table grows as soon as it is full enough."""
+The memory estimate stays dd's (1 GiB). CUDD sizes its death row from it (8 MiB cleared when
+the manager is made, about 4 ms of every run), but also the bound above which it collects
+garbage eagerly and stops growing its tables (nine tenths of it). Told to expect 64 MiB, the
+16 x 16 verdict made its manager in 1.5 ms instead of 5.3 ms; but the counterstrategy of
+``v4_swap_2`` (a 4 x 4 grid, two defenders, about 170 MiB) took 23.5 s instead of 8.4 s."""
 
 
 def make_manager(backend: str = "cudd", *, reorder: bool = False) -> Manager:
@@ -60,9 +47,7 @@ def make_manager(backend: str = "cudd", *, reorder: bool = False) -> Manager:
         _import_dd()
         import dd.cudd
 
-        manager = dd.cudd.BDD(memory_estimate=CUDD_MEMORY_ESTIMATE,
-                              initial_cache_size=CUDD_INITIAL_CACHE)
-        manager.configure(loose_up_to=CUDD_LOOSE_UP_TO)
+        manager = dd.cudd.BDD(initial_cache_size=CUDD_INITIAL_CACHE)
     elif backend == "autoref":
         _import_dd()
         import dd.autoref
