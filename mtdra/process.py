@@ -87,6 +87,8 @@ def _exit_code(code: object) -> int:
 def _end(code: int) -> NoReturn:
     if _threads_running():
         sys.exit(code)  # the usual exit waits for them
+    # What the interpreter itself calls at exit; private by name, in every Python 3 (typeshed
+    # declares it).
     atexit._run_exitfuncs()
     for stream in (sys.stdout, sys.stderr):
         # A closed pipe or stream: nothing more can be written there.
