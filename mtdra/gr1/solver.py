@@ -69,10 +69,12 @@ class Cpre:
     possibly conjoined with goals — and returns the states (within the domain) from which the
     system can force the next transition into it.
 
-    Under Mealy semantics ``cpre`` is done in two halves, :meth:`sys_step` then
-    :meth:`env_step`, and the first distributes over ∨: ``sys_step(T ∨ U) = sys_step(T) ∨
-    sys_step(U)``. The fixpoint uses that to add each new ring of the μy iteration to the first
-    half, instead of taking the whole, growing y' through it again (see ``_Fixpoint``).
+    ``cpre`` is done in two halves, ``cpre(T) = outer(inner(T))``, and the inner one
+    distributes over ∨: ``inner(T ∨ U) = inner(T) ∨ inner(U)``. The fixpoint uses that to add
+    each new ring of the μy iteration to the inner half of its target, instead of taking the
+    whole, growing y' through it again (see ``_Fixpoint``). Under Mealy semantics the inner
+    half is the system's answer ``∃y'. (ρs ∧ T)``; under Moore semantics, where the system
+    commits first, it is ``T`` itself.
     """
 
     def __init__(self, game: SymbolicGame, semantics: Semantics) -> None:
@@ -81,28 +83,25 @@ class Cpre:
         self.env_next = game.digits(game.env_vars, True)
         self.sys_next = game.digits(game.sys_vars, True)
 
-    @property
-    def split(self) -> bool:
-        """Whether the two halves exist (Mealy semantics)."""
-        return self.semantics is Semantics.MEALY
+    def inner(self, target: Node) -> Node:
+        """Mealy: ``∃y'. (ρs ∧ T)``, the pairs (s, x') from which the system has a legal move
+        into ``target``, one relational product. Moore: ``target``."""
+        if self.semantics is Semantics.MEALY:
+            return and_exists(self.game.manager, self.game.sys_trans, target, self.sys_next)
+        return target
 
-    def sys_step(self, target: Node) -> Node:
-        """Mealy's first half ``∃y'. (ρs ∧ T)``: the pairs (s, x') from which the system has a
-        legal move into ``target``; one relational product."""
-        return and_exists(self.game.manager, self.game.sys_trans, target, self.sys_next)
-
-    def env_step(self, answer: Node) -> Node:
-        """Mealy's second half ``∀x'. (ρe → answer)`` within the domain, where ``answer`` is a
-        result of :meth:`sys_step`: ``¬∃x'. (ρe ∧ ¬answer)``, one relational product."""
-        game = self.game
-        return ~and_exists(game.manager, game.env_trans, ~answer, self.env_next) & game.domain
+    def outer(self, answer: Node) -> Node:
+        """The rest of ``cpre`` on a result of :meth:`inner`, within the domain. Mealy:
+        ``∀x'. (ρe → answer) = ¬∃x'. (ρe ∧ ¬answer)``, one relational product. Moore:
+        ``∃y'. ∀x'. (ρe → (ρs ∧ answer))``."""
+        game, m = self.game, self.game.manager
+        if self.semantics is Semantics.MEALY:
+            return ~and_exists(m, game.env_trans, ~answer, self.env_next) & game.domain
+        forced = m.forall(self.env_next, ~game.env_trans | (game.sys_trans & answer))
+        return m.exist(self.sys_next, forced) & game.domain
 
     def __call__(self, target: Node) -> Node:
-        if self.split:
-            return self.env_step(self.sys_step(target))
-        game, m = self.game, self.game.manager
-        forced = m.forall(self.env_next, ~game.env_trans | (game.sys_trans & target))
-        return m.exist(self.sys_next, forced) & game.domain
+        return self.outer(self.inner(target))
 
 
 def check_moore(spec: GR1Spec) -> None:
@@ -246,17 +245,16 @@ class _Fixpoint:
             y = m.false
             rings: list[Node] = []
             ring_x: list[tuple[Node, ...]] = []
-            # Under Mealy semantics the target toward_goal ∨ y' is kept as its first half
-            # (Cpre.sys_step), which grows by each new ring alone.
-            reach = self.cpre.sys_step(toward_goal) if self.cpre.split else m.false
+            # The target toward_goal ∨ y' is kept as its inner half (Cpre.inner), which grows
+            # by each new ring alone.
+            reach = self.cpre.inner(toward_goal)
             while True:
                 self.y_iterations += 1
-                target = reach if self.cpre.split else toward_goal | game.table.prime(y)
                 new_y = m.false
                 xs: list[Node] = []
                 for i, env_goal in enumerate(game.env_goals):
                     r = len(rings)
-                    x = self._x_fixpoint(z, target, env_goal, self._previous.get((j, i)), r)
+                    x = self._x_fixpoint(z, reach, env_goal, self._previous.get((j, i)), r)
                     current.setdefault((j, i), []).append(x)
                     xs.append(x)
                     new_y |= x
@@ -264,8 +262,7 @@ class _Fixpoint:
                     break
                 rings.append(new_y)
                 ring_x.append(tuple(xs))
-                if self.cpre.split:
-                    reach |= self.cpre.sys_step(game.table.prime(new_y & ~y))
+                reach |= self.cpre.inner(game.table.prime(new_y & ~y))
                 y = new_y
             new_z &= y
             self._last_y.append(y)
@@ -303,10 +300,10 @@ class _Fixpoint:
         return True
 
     def _x_fixpoint(
-        self, z: Node, target: Node, env_goal: Node, previous: list[Node] | None, r: int
+        self, z: Node, reach: Node, env_goal: Node, previous: list[Node] | None, r: int
     ) -> Node:
-        """νx. z ∧ cpre(target ∨ (¬J_e^i ∧ x')), computed downwards from ``start``; under
-        Mealy semantics ``target`` is given as its first half (see ``_cpre``).
+        """νx. z ∧ cpre(target ∨ (¬J_e^i ∧ x')), computed downwards from ``start``, with the
+        target given as its inner half ``reach = Cpre.inner(target)`` (see ``_cpre``).
 
         Intersecting with z does not change W (every state of an x fixpoint at the final z is
         winning), and keeps the iterates decreasing. Warm start (Firman, Maoz, Ringert 2020):
@@ -323,20 +320,18 @@ class _Fixpoint:
         if env_goal == m.true:
             # No assumption to violate: ¬J_e ∧ x' is false and the fixpoint is one step.
             self.x_iterations += 1
-            return start & self._cpre(target, m.false)
+            return start & self._cpre(reach, m.false)
         x = start
         while True:
             self.x_iterations += 1
-            new_x = start & self._cpre(target, ~env_goal & self.game.table.prime(x))
+            new_x = start & self._cpre(reach, ~env_goal & self.game.table.prime(x))
             if new_x == x:
                 return x
             x = new_x
 
-    def _cpre(self, target: Node, extra: Node) -> Node:
-        """``cpre(target ∨ extra)``. Under Mealy semantics ``target`` is already its first half
-        ``Cpre.sys_step(target)``, and only ``extra`` goes through that half."""
-        if not self.cpre.split:
-            return self.cpre(target | extra)
+    def _cpre(self, reach: Node, extra: Node) -> Node:
+        """``cpre(target ∨ extra)``, where ``reach = Cpre.inner(target)``: only ``extra`` goes
+        through the inner half."""
         if extra != self.game.manager.false:
-            target = target | self.cpre.sys_step(extra)
-        return self.cpre.env_step(target)
+            reach = reach | self.cpre.inner(extra)
+        return self.cpre.outer(reach)
