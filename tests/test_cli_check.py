@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import re
 import subprocess
 import sys
@@ -117,6 +118,10 @@ def test_explain_shows_the_nested_reachability_rewrite(tmp_path: Path) -> None:
 def test_installed_console_script_if_present() -> None:
     script = Path(sys.executable).parent / "mtdra"
     if not script.exists():
+        # `make test` installs it, and the console script is the entry that mtdra.process
+        # starts and ends: under CI its absence is a failure.
+        if os.environ.get("CI") == "true":
+            pytest.fail("the console script is missing under CI (`make test` installs it)")
         pytest.skip("the console script is not installed next to this interpreter")
     result = subprocess.run([str(script), "check", str(EXAMPLE)], capture_output=True, text=True,
                             timeout=120, check=False)
