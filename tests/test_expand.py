@@ -80,33 +80,38 @@ def test_a_guard_is_compiled_once() -> None:
     assert len(expander._bool_fns) == 1
 
 
-def test_the_copies_of_a_quantifier_body_are_shared_and_the_same_as_fresh_ones(
+SINGULARITY = """
+spec sing
+sys a[1..6][1..8]
+guarantee G (exists i in 1..6, j in 1..8:
+               a[i][j]' & (forall k in 1..6, l in 1..8 if (k, l) != (i, j): !a[k][l]'))
+"""
+
+
+def _nodes(spec: object) -> tuple[int, int]:
+    """(nodes met walking every path, distinct nodes) of the spec's formulas."""
+    stack = [part.formula for part in spec.parts]  # type: ignore[attr-defined]
+    met, distinct = 0, set()
+    while stack:
+        node = stack.pop()
+        met += 1
+        distinct.add(id(node))
+        stack.extend(ast.children(node))
+    return met, len(distinct)
+
+
+def test_the_singularity_rule_has_n_log_n_distinct_nodes_not_n_squared(
         monkeypatch: pytest.MonkeyPatch) -> None:
     from mtdra.spec import parse_spec
 
-    # The singularity rule of the paper's one-hot spec: !a[k][l]' is expanded for every (i, j).
-    text = """
-spec sing
-sys a[1..4][1..3]
-guarantee G (exists i in 1..4, j in 1..3:
-               a[i][j]' & (forall k in 1..4, l in 1..3 if (k, l) != (i, j): !a[k][l]'))
-"""
-
-    def nodes(spec: object) -> tuple[int, int]:
-        """(nodes met walking every path, distinct nodes) of the spec's formulas."""
-        stack = [part.formula for part in spec.parts]  # type: ignore[attr-defined]
-        met, distinct = 0, set()
-        while stack:
-            node = stack.pop()
-            met += 1
-            distinct.add(id(node))
-            stack.extend(ast.children(node))
-        return met, len(distinct)
-
-    shared = parse_spec(text)
+    # The paper's singularity rule on its 6 x 8 grid: !a[k][l]' for every other cell of every
+    # cell, 48 x 47 terms. Solved and shared: each cell adds only the path to its hole.
+    shared = parse_spec(SINGULARITY)
+    met, distinct = _nodes(shared)
+    assert met == 48 * (47 * 3 + 46 + 3) + 47  # every path: 48 cells, 47 others each
+    assert distinct < 700
+    # Tried binding by binding and without shared bodies, every node is a copy of its own.
+    monkeypatch.setattr(Expander, "grid", lambda self, binders, env: None)
     monkeypatch.setattr(Expander, "body", lambda self, body, binding: self.expand(body, binding))
-    fresh = parse_spec(text)
-    assert shared.parts == fresh.parts
-    met, distinct = nodes(shared)
-    assert distinct < met / 2
-    assert nodes(fresh)[1] == nodes(fresh)[0]
+    fresh = parse_spec(SINGULARITY)
+    assert _nodes(fresh) == (met, met)

@@ -8,14 +8,16 @@ point at the user's text.
 
 from __future__ import annotations
 
+import bisect
 import itertools
 import operator
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any, assert_never, cast
+from typing import Any, Literal, assert_never, cast
 
 from mtdra.errors import Span, SpecError
 from mtdra.spec import ast
+from mtdra.spec.guards import Grid, closed_int, solve_guard
 
 
 @dataclass(frozen=True, slots=True)
@@ -24,6 +26,20 @@ class ArrayInfo:
 
     dims: tuple[ast.Dim, ...]
     is_bool: bool
+
+
+@dataclass(frozen=True, slots=True)
+class _Segments:
+    """One expansion of a quantifier as a tree over the positions of its grid: ``holes`` (sorted)
+    are the positions its guard excludes, ``outer`` the values of the outer names its body
+    reads (see ``Expander.full_segment``)."""
+
+    q: ast.Quantifier
+    op: ast.BinOp
+    grid: Grid
+    env: Mapping[str, int]
+    holes: tuple[int, ...]
+    outer: tuple[int | None, ...]
 
 
 _Fn = Callable[[Mapping[str, int]], Any]
@@ -70,6 +86,7 @@ class Expander:
         self._bool_fns: dict[int, tuple[ast.Expr, _Fn | None]] = {}
         self._names: dict[int, tuple[ast.Expr, tuple[str, ...]]] = {}
         self._bodies: dict[tuple[int, tuple[int | None, ...]], ast.Expr] = {}
+        self._segments: dict[tuple[object, ...], tuple[ast.Quantifier, ast.Expr]] = {}
 
     # -- compile-time integers (indices, ranges, guards) --------------------------------------
     #
@@ -306,14 +323,92 @@ class Expander:
     def quantifier(self, q: ast.Quantifier, env: Mapping[str, int]) -> ast.Expr:
         is_forall = q.kind is ast.QuantKind.FORALL
         op = ast.BinOp.AND if is_forall else ast.BinOp.OR
-        terms: list[ast.Expr] = []
-        for binding in self.bindings(q.binders, env):
-            if q.guard is not None and not self.const_bool(q.guard, binding):
-                continue
-            terms.append(self.body(q.body, binding))
-        if not terms:
-            return ast.BoolConst(is_forall, q.span)
-        return _balanced(op, terms, q.span)
+        result = self.solved_quantifier(q, op, env)
+        if result is False:
+            # Tried binding by binding.
+            terms = [self.body(q.body, b) for b in self.bindings(q.binders, env)
+                     if q.guard is None or self.const_bool(q.guard, b)]
+            result = _balanced(op, terms, q.span) if terms else None
+        return ast.BoolConst(is_forall, q.span) if result is None else result
+
+    def solved_quantifier(self, q: ast.Quantifier, op: ast.BinOp,
+                          env: Mapping[str, int]) -> ast.Expr | Literal[False] | None:
+        """The terms of ``q`` joined with ``op`` where its ranges are closed and its guard is
+        absent or solved (``mtdra.spec.guards``); None if there are no terms; False where the
+        quantifier must be tried binding by binding."""
+        grid = self.grid(q.binders, env)
+        if grid is None:
+            return False
+        if grid.count == 0:
+            return None
+        solved = None if q.guard is None else solve_guard(q.guard, grid, env)
+        if q.guard is not None and solved is None:
+            return False
+        if solved is not None and not solved.excluded:
+            terms = [self.body(q.body, grid.binding(env, p)) for p in solved.positions]
+            return _balanced(op, terms, q.span) if terms else None
+        # Every binding, or all but a few: a tree over all positions with holes, whose full
+        # segments are shared between the expansions of this quantifier.
+        holes = () if solved is None else solved.positions
+        return self.segment(_Segments(q, op, grid, env, holes, self._outer(q, env)),
+                            0, grid.count)
+
+    def grid(self, binders: tuple[ast.Binder, ...], env: Mapping[str, int]) -> Grid | None:
+        """The bindings of ``binders`` as a grid, if every range is closed (literals and outer
+        indices, see ``closed_int``) and the names are distinct; else None. Raises the error
+        ``bindings`` raises for a binder that hides a declared name, at the same point."""
+        names = tuple(b.name for b in binders)
+        if len(set(names)) != len(names):
+            return None
+        los: list[int] = []
+        sizes: list[int] = []
+        for binder in binders:
+            self.check_binder(binder)
+            lo, hi = closed_int(binder.lo, env, names), closed_int(binder.hi, env, names)
+            if lo is None or hi is None:
+                return None
+            los.append(lo)
+            sizes.append(max(hi - lo + 1, 0))
+        return Grid(names, tuple(los), tuple(sizes))
+
+    def segment(self, s: _Segments, start: int, stop: int) -> ast.Expr | None:
+        """The terms at positions ``start .. stop - 1`` but the holes, joined as the balanced
+        tree over the positions; None if all are holes."""
+        first_hole = bisect.bisect_left(s.holes, start)
+        if first_hole == len(s.holes) or s.holes[first_hole] >= stop:
+            return self.full_segment(s, start, stop)
+        if stop - start == 1:
+            return None
+        middle = start + (stop - start) // 2
+        left, right = self.segment(s, start, middle), self.segment(s, middle, stop)
+        if left is None or right is None:
+            return left if right is None else right
+        return ast.Binary(s.op, left, right, s.q.span)
+
+    def full_segment(self, s: _Segments, start: int, stop: int) -> ast.Expr:
+        """Like ``segment`` without holes: the same tree as ``_balanced`` of those terms, made
+        once for each value of the outer names the body reads. In the paper's singularity rule
+        the exclusion of (i, j) leaves all but one segment of each level the same for every
+        (i, j), so the rule has n log n nodes for n cells, not n squared."""
+        key = (id(s.q), s.grid.los, s.grid.sizes, s.outer, start, stop)
+        hit = self._segments.get(key)
+        if hit is not None:
+            return hit[1]
+        if stop - start == 1:
+            result = self.body(s.q.body, s.grid.binding(s.env, start))
+        else:
+            middle = start + (stop - start) // 2
+            result = ast.Binary(s.op, self.full_segment(s, start, middle),
+                                self.full_segment(s, middle, stop), s.q.span)
+        # The quantifier is kept in the value so that its id stays valid.
+        self._segments[key] = (s.q, result)
+        return result
+
+    def _outer(self, q: ast.Quantifier, env: Mapping[str, int]) -> tuple[int | None, ...]:
+        """The values in ``env`` of the names the body of ``q`` reads, its own indices aside:
+        the body's expansion at a binding depends on nothing else."""
+        own = {b.name for b in q.binders}
+        return tuple(env.get(name) for name in self._names_of(q.body) if name not in own)
 
     def body(self, body: ast.Expr, binding: Mapping[str, int]) -> ast.Expr:
         """``expand(body, binding)``, made once for each value of the indices the body reads
@@ -323,32 +418,39 @@ class Expander:
         (i, j): !a[k][l]')`` expands ``!a[k][l]'`` for every (i, j) and (k, l): 2,256 times
         over 48 values of (k, l). Shared, each later pass over the formulas (the checks, the
         compilation to BDDs, the rewrite of exclusive groups) sees each copy once."""
-        hit = self._names.get(id(body))
-        if hit is None:
-            # Every name in the body, indices or not: a value the body does not read only costs
-            # a miss. The node is kept in the value so that its id stays valid.
-            hit = self._names[id(body)] = (body, ast.names_in(body))
-        key = (id(body), tuple(binding.get(name) for name in hit[1]))
+        key = (id(body), tuple(map(binding.get, self._names_of(body))))
         expanded = self._bodies.get(key)
         if expanded is None:
             expanded = self._bodies[key] = self.expand(body, binding)
         return expanded
+
+    def _names_of(self, body: ast.Expr) -> tuple[str, ...]:
+        """Every name in ``body``, indices or not (a value the body does not read only costs a
+        miss in the caches keyed by them)."""
+        hit = self._names.get(id(body))
+        if hit is None:
+            # The node is kept in the value so that its id stays valid.
+            hit = self._names[id(body)] = (body, ast.names_in(body))
+        return hit[1]
 
     def bindings(self, binders: tuple[ast.Binder, ...],
                  env: Mapping[str, int]) -> list[dict[str, int]]:
         """Every assignment of the binders, in order, later ranges may read earlier indices."""
         results: list[dict[str, int]] = [dict(env)]
         for binder in binders:
-            if binder.name in self.scalars or binder.name in self.arrays \
-                    or binder.name in self.defines:
-                raise SpecError(f"quantified index '{binder.name}' hides a declared name",
-                                binder.span)
+            self.check_binder(binder)
             step: list[dict[str, int]] = []
             for partial in results:
                 lo, hi = self.const_int(binder.lo, partial), self.const_int(binder.hi, partial)
                 step.extend({**partial, binder.name: v} for v in range(lo, hi + 1))
             results = step
         return results
+
+    def check_binder(self, binder: ast.Binder) -> None:
+        if binder.name in self.scalars or binder.name in self.arrays \
+                or binder.name in self.defines:
+            raise SpecError(f"quantified index '{binder.name}' hides a declared name",
+                            binder.span)
 
     def undeclared(self, name: str, span: Span | None, env: Mapping[str, int]) -> SpecError:
         import difflib  # only for this error message; not loaded by a run without errors
