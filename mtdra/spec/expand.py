@@ -13,11 +13,14 @@ import itertools
 import operator
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any, Literal, assert_never, cast
+from typing import TYPE_CHECKING, Any, Literal, assert_never, cast
 
 from mtdra.errors import Span, SpecError
 from mtdra.spec import ast
-from mtdra.spec.guards import Grid, closed_int, solve_guard
+
+if TYPE_CHECKING:
+    # Imported where quantifiers are expanded: a spec without them never makes its classes.
+    from mtdra.spec.guards import Grid, Segments
 
 
 @dataclass(frozen=True, slots=True)
@@ -26,20 +29,6 @@ class ArrayInfo:
 
     dims: tuple[ast.Dim, ...]
     is_bool: bool
-
-
-@dataclass(frozen=True, slots=True)
-class _Segments:
-    """One expansion of a quantifier as a tree over the positions of its grid: ``holes`` (sorted)
-    are the positions its guard excludes, ``outer`` the values of the outer names its body
-    reads (see ``Expander.full_segment``)."""
-
-    q: ast.Quantifier
-    op: ast.BinOp
-    grid: Grid
-    env: Mapping[str, int]
-    holes: tuple[int, ...]
-    outer: tuple[int | None, ...]
 
 
 _Fn = Callable[[Mapping[str, int]], Any]
@@ -336,6 +325,8 @@ class Expander:
         """The terms of ``q`` joined with ``op`` where its ranges are closed and its guard is
         absent or solved (``mtdra.spec.guards``); None if there are no terms; False where the
         quantifier must be tried binding by binding."""
+        from mtdra.spec.guards import Segments, solve_guard
+
         grid = self.grid(q.binders, env)
         if grid is None:
             return False
@@ -350,13 +341,15 @@ class Expander:
         # Every binding, or all but a few: a tree over all positions with holes, whose full
         # segments are shared between the expansions of this quantifier.
         holes = () if solved is None else solved.positions
-        return self.segment(_Segments(q, op, grid, env, holes, self._outer(q, env)),
+        return self.segment(Segments(q, op, grid, env, holes, self._outer(q, env)),
                             0, grid.count)
 
     def grid(self, binders: tuple[ast.Binder, ...], env: Mapping[str, int]) -> Grid | None:
         """The bindings of ``binders`` as a grid, if every range is closed (literals and outer
         indices, see ``closed_int``) and the names are distinct; else None. Raises the error
         ``bindings`` raises for a binder that hides a declared name, at the same point."""
+        from mtdra.spec.guards import Grid, closed_int
+
         names = tuple(b.name for b in binders)
         if len(set(names)) != len(names):
             return None
@@ -371,7 +364,7 @@ class Expander:
             sizes.append(max(hi - lo + 1, 0))
         return Grid(names, tuple(los), tuple(sizes))
 
-    def segment(self, s: _Segments, start: int, stop: int) -> ast.Expr | None:
+    def segment(self, s: Segments, start: int, stop: int) -> ast.Expr | None:
         """The terms at positions ``start .. stop - 1`` but the holes, joined as the balanced
         tree over the positions; None if all are holes."""
         first_hole = bisect.bisect_left(s.holes, start)
@@ -385,7 +378,7 @@ class Expander:
             return left if right is None else right
         return ast.Binary(s.op, left, right, s.q.span)
 
-    def full_segment(self, s: _Segments, start: int, stop: int) -> ast.Expr:
+    def full_segment(self, s: Segments, start: int, stop: int) -> ast.Expr:
         """Like ``segment`` without holes: the same tree as ``_balanced`` of those terms, made
         once for each value of the outer names the body reads. In the paper's singularity rule
         the exclusion of (i, j) leaves all but one segment of each level the same for every

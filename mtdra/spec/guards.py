@@ -19,6 +19,10 @@ first index varies slowest), or None for any other guard, which is then tried bi
 binding as before. Solving never changes the result: a term that reads only constants and
 outer indices has one value for every binding of the quantifier, so the guard is true at a
 binding exactly when the binding is one of the named ones (or, for exclusions, is not).
+
+``Segments`` carries one expansion of a quantifier with exclusions (or without a guard) through
+``mtdra.spec.expand.Expander.segment``, which joins the terms as a tree over all positions with
+holes where the guard excludes a binding.
 """
 
 from __future__ import annotations
@@ -156,3 +160,17 @@ def _equality(indices: ast.Expr, terms: ast.Expr, grid: Grid,
     if len(value_of) != len(grid.names):
         return None
     return tuple(value_of[name] for name in grid.names)
+
+
+@dataclass(frozen=True, slots=True)
+class Segments:
+    """One expansion of the quantifier ``q`` as a tree over the positions of its grid, joined
+    with ``op``: ``holes`` (sorted) are the positions its guard excludes, ``outer`` the values
+    of the outer names its body reads (see ``mtdra.spec.expand.Expander.full_segment``)."""
+
+    q: ast.Quantifier
+    op: ast.BinOp
+    grid: Grid
+    env: Mapping[str, int]
+    holes: tuple[int, ...]
+    outer: tuple[int | None, ...]
