@@ -100,16 +100,7 @@ class ExplicitStrategy:
         """The JSON object, keys in the documented order."""
         names = [v.name for v in self.variables]
         env_names = [v.name for v in self.env_variables]
-        return {
-            "format": FORMAT,
-            "version": VERSION,
-            "spec": {"name": self.spec_name, "filename": self.spec_filename,
-                     "text": self.spec_text},
-            "semantics": self.semantics,
-            "init": self.init,
-            "variables": [v.to_dict() for v in self.variables],
-            "goals": [{"index": k, "name": name} for k, name in enumerate(self.goals)],
-            "initial": list(self.initial),
+        return self.head() | {
             "states": [
                 {"id": s.id, "values": dict(zip(names, s.values, strict=True)),
                  "memory": s.memory}
@@ -120,6 +111,20 @@ class ExplicitStrategy:
                  "to": t.target}
                 for t in self.transitions
             ],
+        }
+
+    def head(self) -> dict[str, Any]:
+        """The JSON object without its last two keys, the states and the transitions."""
+        return {
+            "format": FORMAT,
+            "version": VERSION,
+            "spec": {"name": self.spec_name, "filename": self.spec_filename,
+                     "text": self.spec_text},
+            "semantics": self.semantics,
+            "init": self.init,
+            "variables": [v.to_dict() for v in self.variables],
+            "goals": [{"index": k, "name": name} for k, name in enumerate(self.goals)],
+            "initial": list(self.initial),
         }
 
     def to_json(self) -> str:
@@ -148,9 +153,7 @@ class ExplicitStrategy:
             return _item_values([t.source for t in part], [t.inputs for t in part],
                                 [t.target for t in part], env_flags)
 
-        head = self.to_dict()
-        del head["states"], head["transitions"]
-        return json_chunks(head, item_blocks(state_item, len(self.states), states),
+        return json_chunks(self.head(), item_blocks(state_item, len(self.states), states),
                            item_blocks(move_item, len(self.transitions), moves))
 
     def write(self, path: str | os.PathLike[str]) -> None:

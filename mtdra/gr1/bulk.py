@@ -101,8 +101,7 @@ class StrategyTable:
 
     def json_chunks(self) -> Iterator[str]:
         """``strategy.json`` in pieces, byte for byte ``self.to_explicit().to_json()``."""
-        head = self.header.to_dict()
-        del head["states"], head["transitions"]
+        head = self.header.head()
         state_item, move_item = item_templates(self.header.variables)
         flags = [v.is_bool for v in self.header.variables]
         env_flags = [flags[k] for k in self.env_columns]

@@ -343,6 +343,12 @@ class _Rewriter:
 # --- back to the original variables ----------------------------------------------------------
 
 
+_Piece = tuple[int, tuple[tuple[bool, ...], ...] | None]
+"""A run of original variables that come from one compressed variable, at the given position:
+with None, one variable whose value is copied; else members of one group standing together,
+whose values for code k are the k-th tuple."""
+
+
 class _Expander:
     """Writes values of the compressed spec's variables in the original spec's variables."""
 
@@ -350,34 +356,60 @@ class _Expander:
         self.order = original.variables
         self.env_order = original.env_vars
         self.sys_order = original.sys_vars
-        self.member_of: dict[str, tuple[str, int]] = {}
+        self.member_of: dict[str, tuple[ExclusiveGroup, int]] = {}
         for group in groups:
             for k, member in enumerate(group.members):
-                self.member_of[member] = (group.name, k)
+                self.member_of[member] = (group, k)
+        self._plans: dict[tuple[int, int], tuple[Sequence[str], list[_Piece]]] = {}
 
-    def _expand(self, values: Mapping[str, Value],
+    def _expand(self, names: Sequence[str], values: Sequence[Value],
                 variables: Sequence[Variable]) -> tuple[Value, ...]:
+        """``values`` (of the compressed variables ``names``) as the values of ``variables``.
+        The callers pass the same ``names`` for every state, so the way from one to the other
+        is found once for each."""
+        key = (id(names), id(variables))
+        hit = self._plans.get(key)
+        if hit is None:
+            # ``names`` is kept in the value so that its id stays valid.
+            hit = self._plans[key] = (names, self._plan(names, variables))
         out: list[Value] = []
+        for k, table in hit[1]:
+            if table is None:
+                out.append(values[k])
+            else:
+                out.extend(table[int(values[k])])
+        return tuple(out)
+
+    def _plan(self, names: Sequence[str], variables: Sequence[Variable]) -> list[_Piece]:
+        position = {name: k for k, name in enumerate(names)}
+        runs: list[tuple[int, ExclusiveGroup | None, list[int]]] = []
         for v in variables:
             found = self.member_of.get(v.name)
             if found is None:
-                out.append(values[v.name])
+                runs.append((position[v.name], None, []))
+                continue
+            group, code = found
+            if runs and runs[-1][1] is group:
+                runs[-1][2].append(code)
             else:
-                out.append(int(values[found[0]]) == found[1])
-        return tuple(out)
+                runs.append((position[group.name], group, [code]))
+        return [(k, None) if group is None
+                else (k, tuple(tuple(value == code for code in codes)
+                               for value in range(group.size)))
+                for k, group, codes in runs]
 
     def state(self, names: Sequence[str], values: Sequence[Value]) -> tuple[Value, ...]:
-        return self._expand(dict(zip(names, values, strict=True)), self.order)
+        return self._expand(names, values, self.order)
 
     def env(self, names: Sequence[str], values: Sequence[Value]) -> tuple[Value, ...]:
-        return self._expand(dict(zip(names, values, strict=True)), self.env_order)
+        return self._expand(names, values, self.env_order)
 
     def sys(self, names: Sequence[str], values: Sequence[Value]) -> tuple[Value, ...]:
-        return self._expand(dict(zip(names, values, strict=True)), self.sys_order)
+        return self._expand(names, values, self.sys_order)
 
 
 def _key(values: Sequence[Value]) -> tuple[int, ...]:
-    return tuple(int(v) for v in values)
+    return tuple(map(int, values))
 
 
 def expand_strategy(
