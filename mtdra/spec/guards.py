@@ -107,9 +107,9 @@ def solve_guard(guard: ast.Expr, grid: Grid, env: Mapping[str, int]) -> Solved |
 
 
 def _positions(named: list[tuple[int, ...]], grid: Grid) -> tuple[int, ...]:
-    positions = {grid.position(values) for values in named}
-    positions.discard(None)
-    return tuple(sorted(p for p in positions if p is not None))
+    """The distinct positions of the named bindings, sorted; those outside the ranges, where
+    the guard holds at no binding, left out."""
+    return tuple(sorted({p for p in map(grid.position, named) if p is not None}))
 
 
 def _named(guard: ast.Expr, grid: Grid, env: Mapping[str, int],
