@@ -372,7 +372,7 @@ class Expander:
             return self.full_segment(s, start, stop)
         if stop - start == 1:
             return None
-        middle = start + (stop - start) // 2
+        middle = _middle(start, stop)
         left, right = self.segment(s, start, middle), self.segment(s, middle, stop)
         if left is None or right is None:
             return left if right is None else right
@@ -390,7 +390,7 @@ class Expander:
         if stop - start == 1:
             result = self.body(s.q.body, s.grid.binding(s.env, start))
         else:
-            middle = start + (stop - start) // 2
+            middle = _middle(start, stop)
             result = ast.Binary(s.op, self.full_segment(s, start, middle),
                                 self.full_segment(s, middle, stop), s.q.span)
         # The quantifier is kept in the value so that its id stays valid.
@@ -459,11 +459,23 @@ class Expander:
 def _balanced(op: ast.BinOp, terms: list[ast.Expr], span: Span | None) -> ast.Expr:
     """Join ``terms`` with ``op`` as a balanced tree, so that a quantifier over thousands of
     cells gives a formula of logarithmic depth (later stages recurse over formulas)."""
-    if len(terms) == 1:
-        return terms[0]
-    middle = len(terms) // 2
-    return ast.Binary(op, _balanced(op, terms[:middle], span),
-                      _balanced(op, terms[middle:], span), span)
+    return _balanced_range(op, terms, 0, len(terms), span)
+
+
+def _balanced_range(op: ast.BinOp, terms: list[ast.Expr], start: int, stop: int,
+                    span: Span | None) -> ast.Expr:
+    if stop - start == 1:
+        return terms[start]
+    middle = _middle(start, stop)
+    return ast.Binary(op, _balanced_range(op, terms, start, middle, span),
+                      _balanced_range(op, terms, middle, stop, span), span)
+
+
+def _middle(start: int, stop: int) -> int:
+    """Where a balanced tree over positions ``start .. stop - 1`` splits: every tree of terms
+    (``_balanced``, ``Expander.segment``, ``Expander.full_segment``) splits here, so a
+    quantifier without holes has the same shape however it was made."""
+    return start + (stop - start) // 2
 
 
 def balanced_and(terms: list[ast.Expr], span: Span | None) -> ast.Expr:

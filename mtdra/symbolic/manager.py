@@ -30,10 +30,12 @@ solve time. CUDD doubles the table whenever its hit rate is above 30%, so large 
 larger table anyway: 64 x 64 and 128 x 128 solve as fast as with the default.
 
 The memory estimate stays dd's (1 GiB). CUDD sizes its death row from it (8 MiB cleared when
-the manager is made, about 4 ms of every run), but also the bound above which it collects
-garbage eagerly and stops growing its tables (nine tenths of it). Told to expect 64 MiB, the
-16 x 16 verdict made its manager in 1.5 ms instead of 5.3 ms; but the counterstrategy of
-``v4_swap_2`` (a 4 x 4 grid, two defenders, about 170 MiB) took 23.5 s instead of 8.4 s."""
+the manager is made, about 4 ms of every run; dd's constructor then turns reordering on, which
+shrinks the row to one entry, so it is never used), but also the bound above which it collects
+garbage eagerly and stops growing its tables (nine tenths of it), which no later call can
+raise. Told to expect 64 MiB, the 16 x 16 verdict made its manager in 1.5 ms instead of 5.3 ms;
+but the counterstrategy of ``v4_swap_2`` (136 MiB in CUDD) took 23.5 s instead of 8.4 s, and
+``v5_swap_2``'s ends with 926 MiB in CUDD."""
 
 
 def make_manager(backend: str = "cudd", *, reorder: bool = False) -> Manager:
