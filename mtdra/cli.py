@@ -13,7 +13,6 @@ from collections.abc import Callable, Sequence
 from importlib import import_module
 from typing import NoReturn
 
-from mtdra.errors import MtdraError
 from mtdra.process import run_program
 
 EXIT_OK = 0
@@ -58,6 +57,10 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
 
 def run(func: Callable[[argparse.Namespace], int], args: argparse.Namespace) -> int:
     """Run one subcommand, turning user errors into a message and exit code 2."""
+    # Imported here, after ``run_program`` has set up the dataclasses' code cache
+    # (``mtdra.dataclass_code``): the module makes one.
+    from mtdra.errors import MtdraError
+
     try:
         return func(args)
     except MtdraError as error:

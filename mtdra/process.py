@@ -39,6 +39,8 @@ import sys
 from collections.abc import Callable
 from typing import NoReturn
 
+from mtdra.dataclass_code import CodeCache
+
 STARTUP_THRESHOLD = 70_000
 """New objects between two runs of the collector's youngest generation while starting up
 (Python's default: 700)."""
@@ -52,6 +54,7 @@ def run_program(main: Callable[[], int]) -> NoReturn:
     errors) gives its code as usual. Any other exception propagates: Python prints the
     traceback and exits the usual way."""
     global _usual_thresholds
+    CodeCache.in_cache_folder().install()
     _usual_thresholds = gc.get_threshold()
     gc.set_threshold(STARTUP_THRESHOLD, *_usual_thresholds[1:])
     try:

@@ -23,6 +23,7 @@ from importlib.util import find_spec
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from mtdra import cache_folder
 from mtdra.errors import Span, SpecError
 from mtdra.spec import ast
 
@@ -82,7 +83,7 @@ def load_runtime(text: str, cache_path: str | None) -> types.ModuleType:
     code = compile(_standalone_source(text), "<lark standalone parser>", "exec")
     module = _run(code)  # stored only once it has run
     if cache_path is not None:
-        _store(cache_path, marshal.dumps((key, code)))
+        cache_folder.store(cache_path, marshal.dumps((key, code)))
     return module
 
 
@@ -116,30 +117,14 @@ def _run(code: types.CodeType) -> types.ModuleType:
     return module
 
 
-def _store(path: str, data: bytes) -> None:
-    # Written aside and renamed, so that a reader never sees half a file.
-    part = f"{path}.{os.getpid()}.part"
-    try:
-        Path(part).write_bytes(data)
-        os.replace(part, path)
-    except OSError:
-        Path(part).unlink(missing_ok=True)
-
-
 def cache_file(text: str) -> str | None:
-    """Where the parser of ``text`` is cached: ``$XDG_CACHE_HOME/mtdra`` (by default
-    ``~/.cache/mtdra``); None, for no cache, when that folder cannot be made or
-    ``MTDRA_NO_CACHE`` is set. The name carries a checksum of the cache key, so that
-    installations that differ keep their own files; the key itself is checked on reading."""
-    if os.environ.get("MTDRA_NO_CACHE"):
+    """Where the parser of ``text`` is cached, in ``mtdra.cache_folder.path()``; None, for no
+    cache. The name carries a checksum of the cache key, so that installations that differ
+    keep their own files; the key itself is checked on reading."""
+    folder = cache_folder.path()
+    if folder is None:
         return None
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    folder = Path(base) / "mtdra"
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError:
-        return None
-    return str(folder / f"parser-{zlib.crc32(cache_key(text)):08x}.code")
+    return os.path.join(folder, f"parser-{zlib.crc32(cache_key(text)):08x}.code")
 
 
 def _span_of(meta: Any) -> Span | None:
