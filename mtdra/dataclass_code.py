@@ -97,7 +97,8 @@ class CodeCache:
 def _read(path: str) -> dict[str, types.CodeType]:
     try:
         with open(path, "rb") as stored:
-            content = marshal.load(stored)
+            # Read whole: ``marshal.load`` on a file reads it object by object.
+            content = marshal.loads(stored.read())
     except (OSError, ValueError, EOFError, TypeError):
         return {}
     if not (isinstance(content, tuple) and len(content) == 2 and content[0] == key()

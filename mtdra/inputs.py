@@ -3,16 +3,20 @@ turned into a spec on the fly with the integer encoding."""
 
 from __future__ import annotations
 
-from pathlib import Path
+import os
+from typing import TYPE_CHECKING
 
 from mtdra.process import input_read
 from mtdra.spec import GR1Spec, Semantics, parse_spec, read_source
+
+if TYPE_CHECKING:
+    from pathlib import Path
 
 SCENARIO_SUFFIXES = (".yaml", ".yml")
 
 
 def is_scenario(path: str | Path) -> bool:
-    return Path(path).suffix.lower() in SCENARIO_SUFFIXES
+    return os.path.splitext(os.fspath(path))[1].lower() in SCENARIO_SUFFIXES
 
 
 def spec_text(path: str | Path) -> str:

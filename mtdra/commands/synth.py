@@ -9,7 +9,6 @@ from __future__ import annotations
 import argparse
 import sys
 from dataclasses import dataclass
-from pathlib import Path
 from typing import TYPE_CHECKING, Any, TextIO
 
 from mtdra.errors import InputError
@@ -180,6 +179,8 @@ def synth(spec: GR1Spec, options: SynthOptions, out: TextIO) -> int:
             out.write(f"symbolic strategy -> {files[0]}, {files[1]}\n")
     elif options.counterstrategy is not None:
         started = time.perf_counter()
+        from pathlib import Path
+
         from mtdra.gr1.counter import counterstrategy
         from mtdra.gr1.exclusive import expand_counterstrategy
         from mtdra.strategy import write_text_atomic

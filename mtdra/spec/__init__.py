@@ -6,13 +6,16 @@
 
 from __future__ import annotations
 
-from pathlib import Path
+from typing import TYPE_CHECKING
 
 from mtdra.errors import InputError, SpecError
 from mtdra.spec.check import Checked, check_spec
 from mtdra.spec.gr1spec import GR1Part, GR1Spec, InitMode, Kind, Semantics, Variable
 from mtdra.spec.parser import parse_text
 from mtdra.spec.printer import print_expr, print_spec
+
+if TYPE_CHECKING:
+    from pathlib import Path
 
 __all__ = [
     "Checked", "GR1Part", "GR1Spec", "InitMode", "Kind", "Semantics", "SpecError", "Variable",
@@ -34,7 +37,8 @@ def parse_spec(text: str, filename: str | None = None) -> GR1Spec:
 def read_source(path: str | Path) -> str:
     """Read a spec file as UTF-8; a missing or unreadable file is an ``InputError``."""
     try:
-        return Path(path).read_text(encoding="utf-8")
+        with open(path, encoding="utf-8") as source:
+            return source.read()
     except OSError as error:
         raise InputError(f"cannot read the file: {error.strerror or error}",
                          filename=str(path)) from None

@@ -20,7 +20,6 @@ import types
 import zlib
 from functools import cache
 from importlib.util import find_spec
-from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from mtdra import cache_folder
@@ -61,7 +60,9 @@ _CACHE_FORMAT = "lark standalone parser, marshal, key stored"
 def _runtime() -> types.ModuleType:
     grammar = find_spec("mtdra.grammar")  # the package's folder, without importlib.resources
     assert grammar is not None and grammar.origin is not None
-    text = Path(grammar.origin).with_name("mtdra.lark").read_text(encoding="utf-8")
+    grammar_file = os.path.join(os.path.dirname(grammar.origin), "mtdra.lark")
+    with open(grammar_file, encoding="utf-8") as file:
+        text = file.read()
     return load_runtime(text, cache_file(text))
 
 
@@ -74,7 +75,9 @@ def load_runtime(text: str, cache_path: str | None) -> types.ModuleType:
     key = cache_key(text)
     if cache_path is not None:
         try:
-            stored = marshal.loads(Path(cache_path).read_bytes())
+            with open(cache_path, "rb") as file:
+                # Read whole: ``marshal.load`` on a file reads it object by object.
+                stored = marshal.loads(file.read())
         except (OSError, ValueError, EOFError, TypeError):
             stored = None
         if isinstance(stored, tuple) and len(stored) == 2 and stored[0] == key \
@@ -93,7 +96,10 @@ def cache_key(text: str) -> bytes:
     read without importing lark), Python's version and the cache file's format. Kept per text:
     both the file's name and its check on reading need it."""
     lark_spec = find_spec("lark")
-    lark_init = Path(lark_spec.origin).read_bytes() if lark_spec and lark_spec.origin else b""
+    lark_init = b""
+    if lark_spec is not None and lark_spec.origin is not None:
+        with open(lark_spec.origin, "rb") as file:
+            lark_init = file.read()
     return "\0".join((text, _CACHE_FORMAT, sys.version)).encode("utf-8") + b"\0" + lark_init
 
 
