@@ -39,11 +39,11 @@ from bench.tools import (
     Omega,
     Slugs,
     Tool,
-    cache_parser,
     compile_sources,
     omega_problem,
     slugs_binary,
     slugs_knows_only_realizability,
+    warm_up,
 )
 
 EXIT_OK = 0
@@ -198,7 +198,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         instances += paper_instances()
     names = {t.name for t in tools}
     compile_sources()
-    cache_parser()
+    warm_up(out)
     prepared = []
     for instance in instances:
         _progress(f"preparing {instance.name}")

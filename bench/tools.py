@@ -19,6 +19,7 @@ import importlib
 import os
 import re
 import shutil
+import subprocess
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -71,13 +72,25 @@ def compile_sources(root: Path = ROOT) -> None:
             compileall.compile_dir(root / package, quiet=1)
 
 
-def cache_parser() -> None:
-    """Have mtdra's parser in its cache folder (``mtdra.spec.parser``) before any measured
-    run. Where it is not there yet, as on a fresh machine, the first run would build it with
-    lark: half a second more than any later run."""
-    from mtdra.spec.parser import load_parser
+WARM_UP_SPEC = """spec warm_up
+env x
+sys y
+guarantee G F (y <-> x)
+"""
+"""The spec of :func:`warm_up`: tiny, but its synthesis loads the parser and writes a
+strategy."""
 
-    load_parser()
+
+def warm_up(folder: Path) -> None:
+    """Run ``mtdra synth -o`` once, unmeasured, so that mtdra's cache folder
+    (``mtdra.cache_folder``) holds what later runs read from it: lark's parser of the grammar
+    and the code that ``dataclasses`` compiles. Where they are not there yet, as on a fresh
+    machine, the first measured run would make them: the parser alone takes half a second."""
+    spec = folder / "warm-up.gr1"
+    spec.write_text(WARM_UP_SPEC, encoding="utf-8")
+    subprocess.run([sys.executable, "-m", "mtdra.cli", "synth", str(spec),
+                    "-o", str(folder / "warm-up-strategy.json")],
+                   env=child_env(), capture_output=True, check=True, timeout=300)
 
 
 def exit_code_verdict(m: Measurement) -> str | None:

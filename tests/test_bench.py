@@ -7,6 +7,7 @@ Fast tests only, with no assertion on times. Slugs is replaced by small shell sc
 from __future__ import annotations
 
 import csv
+import json
 import os
 import subprocess
 import sys
@@ -215,12 +216,16 @@ def test_sources_are_byte_compiled_before_the_runs(tmp_path: Path) -> None:
     assert [p.name.split(".")[0] for p in (package / "__pycache__").iterdir()] == ["module"]
 
 
-def test_the_parser_is_cached_before_the_runs(tmp_path: Path) -> None:
-    env = {**os.environ, "XDG_CACHE_HOME": str(tmp_path)}
+def test_mtdras_caches_are_filled_before_the_runs(tmp_path: Path) -> None:
+    env = {**os.environ, "XDG_CACHE_HOME": str(tmp_path / "cache")}
     env.pop("MTDRA_NO_CACHE", None)
-    subprocess.run([sys.executable, "-c", "from bench.tools import cache_parser; cache_parser()"],
-                   env=env, check=True, timeout=120)
-    assert len(list((tmp_path / "mtdra").glob("parser-*.code"))) == 1
+    code = ("from pathlib import Path; from bench.tools import warm_up; "
+            f"warm_up(Path({str(tmp_path)!r}))")
+    subprocess.run([sys.executable, "-c", code], env=env, check=True, timeout=300)
+    cache = tmp_path / "cache" / "mtdra"
+    assert len(list(cache.glob("parser-*.code"))) == 1
+    assert len(list(cache.glob("dataclass-code-*.marshal"))) == 1
+    assert json.loads((tmp_path / "warm-up-strategy.json").read_text())["states"]
 
 
 def test_a_median_counts_a_stopped_run_as_the_longest() -> None:
