@@ -1,8 +1,8 @@
 """How mtdra's command-line programs start and end.
 
 A short run is mostly fixed cost: of the 0.14 s a 16 x 16 verdict took, the solve was 0.025 s.
-Two parts of that fixed cost are the interpreter's own housekeeping, which a program that runs
-once and exits does not need:
+Three parts of that fixed cost are the interpreter's own housekeeping, which a program that
+runs once and exits does not need, or need not do again in every run:
 
 * **The cyclic garbage collector while starting up.** Importing modules, making classes and
   parsing the input make tens of thousands of objects, which all live until the end. The
@@ -12,7 +12,11 @@ once and exits does not need:
   (``gc.freeze``: left out of every later collection) and the usual thresholds come back.
   Garbage in reference cycles that exists at that point stays: on ``mtdra synth``, 57 objects
   that argparse leaves (help formatters and their sections). Collecting once before freezing
-  would free them, at the price of most of the gain.
+  would free them, at the price of most of the gain. ``mtdra synth`` imports dd before it
+  reads its input, for the same reason (``mtdra.symbolic.load_dd``).
+* **Compiling the methods of dataclasses.** ``dataclasses`` compiles them from text whenever a
+  module that defines one is imported; :func:`run_program` keeps the compiled code in the
+  cache folder (``mtdra.dataclass_code``).
 * **Taking the interpreter apart at exit.** Python frees every module and object one by one and
   collects once more before it exits; the system gets the memory back with the process anyway.
   :func:`run_program` runs the exit handlers (``atexit``: the removal of temporary folders,
@@ -26,7 +30,7 @@ with the quick exit alone, 128 ms with both; the code before this module, 152 ms
 was busy; an earlier run of the code before and after gave 144 and 117 ms.)
 
 Only the programs' entry points use this; ``main(argv)``, which the tests call in their own
-process, does neither, and :func:`input_read` does nothing there.
+process, does none of it, and :func:`input_read` does nothing there.
 """
 
 from __future__ import annotations
@@ -54,9 +58,9 @@ def run_program(main: Callable[[], int]) -> NoReturn:
     errors) gives its code as usual. Any other exception propagates: Python prints the
     traceback and exits the usual way."""
     global _usual_thresholds
-    CodeCache.in_cache_folder().install()
     _usual_thresholds = gc.get_threshold()
     gc.set_threshold(STARTUP_THRESHOLD, *_usual_thresholds[1:])
+    CodeCache.in_cache_folder().install()
     try:
         code = main()
     except SystemExit as stop:

@@ -81,7 +81,10 @@ def register(subparsers: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from mtdra.inputs import default_semantics, load_spec_or_scenario
+    from mtdra.symbolic.manager import load_dd
 
+    # Loaded before the input is read, while the program is starting up (mtdra.process).
+    load_dd()
     spec = load_spec_or_scenario(args.spec)
     options = SynthOptions(
         semantics=(Semantics(args.semantics) if args.semantics is not None

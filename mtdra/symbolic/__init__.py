@@ -12,6 +12,7 @@ from mtdra.symbolic.manager import (
     Manager,
     Node,
     and_exists,
+    load_dd,
     make_manager,
     node_count,
 )
@@ -29,6 +30,7 @@ __all__ = [
     "VarTable",
     "and_exists",
     "build_game",
+    "load_dd",
     "make_manager",
     "node_count",
     "variable_order",

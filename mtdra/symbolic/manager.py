@@ -46,12 +46,12 @@ def make_manager(backend: str = "cudd", *, reorder: bool = False) -> Manager:
     order holds and runs are reproducible). Raises ``InputError`` for an unknown backend name.
     """
     if backend == "cudd":
-        _import_dd()
+        load_dd()
         import dd.cudd
 
         manager = dd.cudd.BDD(initial_cache_size=CUDD_INITIAL_CACHE)
     elif backend == "autoref":
-        _import_dd()
+        load_dd()
         import dd.autoref
 
         manager = dd.autoref.BDD()
@@ -63,12 +63,14 @@ def make_manager(backend: str = "cudd", *, reorder: bool = False) -> Manager:
     return manager
 
 
-def _import_dd() -> None:
-    """Import dd without networkx. dd imports networkx, when it is installed, only for its
-    own graph conversions, which mtdra does not use; that import is 80 ms of the 360 ms that
-    ``mtdra synth`` takes on a 16 x 16 grid. A module set to None in ``sys.modules`` makes
-    its import fail, so dd goes on without it; networkx is importable again afterwards (the
-    strategy plots use it)."""
+def load_dd() -> None:
+    """Import dd (both backends), without networkx; :func:`make_manager` does it when it makes
+    the first manager. dd imports networkx, when it is installed, only for its own graph
+    conversions, which mtdra does not use; that import is 80 ms of the 360 ms that ``mtdra
+    synth`` took on a 16 x 16 grid. A module set to None in ``sys.modules`` makes its import
+    fail, so dd goes on without it; networkx is importable again afterwards (the strategy plots
+    use it). ``mtdra synth`` calls this while it starts up (see ``mtdra.process``): importing
+    dd makes tens of thousands of objects, which Python's collector would otherwise walk."""
     if "dd" in sys.modules or "networkx" in sys.modules:
         return
     sys.modules["networkx"] = None  # type: ignore[assignment]
