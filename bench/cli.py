@@ -18,6 +18,7 @@ import datetime
 import os
 import platform
 import shlex
+import shutil
 import sys
 import time
 from collections.abc import Sequence
@@ -40,6 +41,7 @@ from bench.tools import (
     Slugs,
     Tool,
     compile_sources,
+    installed_versions,
     omega_problem,
     slugs_binary,
     slugs_knows_only_realizability,
@@ -110,6 +112,11 @@ def build_parser() -> argparse.ArgumentParser:
                              "the environment variable SLUGS)")
     parser.add_argument("--out", type=Path, default=Path("out/bench"), metavar="DIR",
                         help="output folder (default: out/bench)")
+    parser.add_argument("--python", metavar="PATH",
+                        help="run mtdra and omega under this interpreter, with the packages "
+                             "installed for it (for example a venv with a regular install, "
+                             "pip install '.[bench]', as users have it); default: this "
+                             "checkout under this interpreter")
     parser.add_argument("--paper", action=argparse.BooleanOptionalAction, default=True,
                         help="also measure the paper's Example 1 in both encodings and both "
                              "semantics (default: yes)")
@@ -121,18 +128,18 @@ def _progress(text: str) -> None:
     sys.stderr.flush()
 
 
-def _choose_tools(names: list[str], out: Path,
-                  timeout: float) -> tuple[list[Tool], list[str]]:
+def _choose_tools(names: list[str], out: Path, timeout: float,
+                  python: str | None) -> tuple[list[Tool], list[str]]:
     """The tools that can run here, and a note for each one that cannot."""
     tools: list[Tool] = []
     notes: list[str] = []
     for name in names:
         if name == "mtdra":
-            tools.append(Mtdra())
+            tools.append(Mtdra(python))
         elif name == "omega":
-            problem = omega_problem()
+            problem = omega_problem(python)
             if problem is None:
-                tools.append(Omega())
+                tools.append(Omega(python))
             else:
                 notes.append(f"omega not measured: {problem}")
         elif name == "slugs":
@@ -187,7 +194,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     started = time.perf_counter()
     out: Path = args.out
     out.mkdir(parents=True, exist_ok=True)
-    tools, notes = _choose_tools(args.tools, out, args.timeout)
+    python = None
+    if args.python is not None:
+        found = shutil.which(args.python)
+        if found is None:
+            _progress(f"error: --python {args.python}: not an executable")
+            return EXIT_USAGE
+        python = os.path.abspath(found)
+    tools, notes = _choose_tools(args.tools, out, args.timeout, python)
     for note in notes:
         _progress(note)
     if not tools:
@@ -198,14 +212,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         instances += paper_instances()
     names = {t.name for t in tools}
     compile_sources()
-    warm_up(out)
+    warm_up(out, python)
     prepared = []
     for instance in instances:
         _progress(f"preparing {instance.name}")
         files = prepare(instance, out / "instances", slugs="slugs" in names,
                         omega="omega" in names)
         prepared.append((instance, files))
-    schedule = Schedule(prepared, tools, args.repeat, args.timeout, out / "runs")
+    schedule = Schedule(prepared, tools, args.repeat, args.timeout, out / "runs", python)
     results, records = run_schedule(schedule, _progress)
 
     disagree = disagreements(results)
@@ -214,7 +228,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         command=_command_line(args_list),
         date=datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC"),
         machine=platform.machine(),
-        python=platform.python_version(),
+        python=(platform.python_version() if python is None
+                else installed_versions(python, "python")[0]),
         cpus=os.cpu_count() or 0,
         tools=[t.describe() for t in tools],
         notes=notes + _standing_notes(tools, args.repeat),

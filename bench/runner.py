@@ -96,6 +96,9 @@ class Schedule:
     repeat: int
     timeout: float | None
     runs_dir: Path
+    python: str | None = None
+    """The interpreter of the Python tools (``bench.tools.python_command``); None for this
+    checkout under the runner's own."""
 
 
 def run_schedule(schedule: Schedule,
@@ -119,7 +122,7 @@ class _State:
         self.results: list[Result] = []
         self.records: list[RunRecord] = []
         self.given_up: set[tuple[str, str]] = set()  # (tool, phase) skipped on larger grids
-        self.env = child_env()
+        self.env = child_env(schedule.python)
         self.total = sum(schedule.repeat * len(PHASES) for instance, _ in schedule.instances
                          for t in schedule.tools if t.applies(instance))
 

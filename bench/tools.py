@@ -4,6 +4,10 @@
   the explicit strategy. Exit code 0 realizable, 1 unrealizable.
 * ``omega``: ``python -m bench.omega_peer TRANSLATION --phase P`` (see ``bench.omega_peer``),
   same exit codes. Present when ``import omega`` works.
+With ``--python PATH`` (``bench.cli``) the first two run under that interpreter, with the
+packages installed for it (a regular install, ``pip install .``, as users have it), instead of
+this checkout's code under the runner's own interpreter; see :func:`python_command`.
+
 * ``slugs``: the executable named by the environment variable ``SLUGS``. Its verdict is the
   line ``RESULT: Specification is realizable.`` (or ``unrealizable``) on its output. For the
   verdict alone it is called with ``--onlyRealizability`` when the binary knows that option
@@ -47,13 +51,39 @@ class Call:
     stderr: Path
 
 
-def child_env() -> dict[str, str]:
+def child_env(python: str | None = None) -> dict[str, str]:
     """The environment of every measured process: ours, with this checkout first on the path
-    so that Python children run the same code as the runner."""
+    so that Python children run the same code as the runner; unchanged for another
+    interpreter (``python``), which runs what is installed for it."""
     env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join(
-        p for p in (str(ROOT), env.get("PYTHONPATH", "")) if p)
+    if python is None:
+        env["PYTHONPATH"] = os.pathsep.join(
+            p for p in (str(ROOT), env.get("PYTHONPATH", "")) if p)
     return env
+
+
+def python_command(python: str | None) -> list[str]:
+    """How a Python tool starts: this interpreter (``python`` None), or ``python -P``: with
+    ``-P`` the working folder is not put first on the module path, so that the installed
+    packages run even when the benchmark is started from a checkout."""
+    return [sys.executable] if python is None else [python, "-P"]
+
+
+def installed_versions(python: str | None, *names: str) -> list[str]:
+    """The versions of the named distributions (``python``: the interpreter's own), as
+    ``python`` (None: this interpreter) has them installed."""
+    if python is None:
+        import platform
+        from importlib.metadata import version
+
+        return [platform.python_version() if name == "python" else version(name)
+                for name in names]
+    code = ("import platform, sys; from importlib.metadata import version; "
+            "print(' '.join(platform.python_version() if n == 'python' else version(n) "
+            "for n in sys.argv[1:]))")
+    done = subprocess.run([*python_command(python), "-c", code, *names], capture_output=True,
+                          text=True, check=True, timeout=60)
+    return done.stdout.split()
 
 
 PACKAGES = ("mtdra", "grammar", "exporters", "verify", "bench")
@@ -81,16 +111,16 @@ guarantee G F (y <-> x)
 strategy."""
 
 
-def warm_up(folder: Path) -> None:
+def warm_up(folder: Path, python: str | None = None) -> None:
     """Run ``mtdra synth -o`` once, unmeasured, so that mtdra's cache folder
     (``mtdra.cache_folder``) holds what later runs read from it: lark's parser of the grammar
     and the code that ``dataclasses`` compiles. Where they are not there yet, as on a fresh
     machine, the first measured run would make them: the parser alone takes half a second."""
     spec = folder / "warm-up.gr1"
     spec.write_text(WARM_UP_SPEC, encoding="utf-8")
-    subprocess.run([sys.executable, "-m", "mtdra.cli", "synth", str(spec),
+    subprocess.run([*python_command(python), "-m", "mtdra.cli", "synth", str(spec),
                     "-o", str(folder / "warm-up-strategy.json")],
-                   env=child_env(), capture_output=True, check=True, timeout=300)
+                   env=child_env(python), capture_output=True, check=True, timeout=300)
 
 
 def exit_code_verdict(m: Measurement) -> str | None:
@@ -119,31 +149,38 @@ class Tool:
 class Mtdra(Tool):
     name = "mtdra"
 
+    def __init__(self, python: str | None = None) -> None:
+        self.python = python
+
     def call(self, instance: Instance, files: Files, phase: str, log_stem: Path) -> Call:
-        command = [sys.executable, "-m", "mtdra.cli", "synth", str(files.spec),
+        command = [*python_command(self.python), "-m", "mtdra.cli", "synth", str(files.spec),
                    "--semantics", instance.semantics]
         if phase == "synthesis":
             command += ["-o", str(log_stem.parent / "mtdra-strategy.json")]
         return Call(command, log_stem.with_suffix(".out"), log_stem.with_suffix(".err"))
 
     def describe(self) -> str:
-        from importlib.metadata import version
-
-        return f"mtdra {version('mtdra')} (dd {version('dd')})"
+        mtdra, dd = installed_versions(self.python, "mtdra", "dd")
+        where = "" if self.python is None else f", installed for {self.python}"
+        return f"mtdra {mtdra} (dd {dd}{where})"
 
 
 class Omega(Tool):
     name = "omega"
 
+    def __init__(self, python: str | None = None) -> None:
+        self.python = python
+
     def call(self, instance: Instance, files: Files, phase: str, log_stem: Path) -> Call:
         assert files.omega is not None, "the instance was prepared without omega's translation"
-        command = [sys.executable, "-m", "bench.omega_peer", str(files.omega), "--phase", phase]
+        command = [*python_command(self.python), "-m", "bench.omega_peer", str(files.omega),
+                   "--phase", phase]
         return Call(command, log_stem.with_suffix(".out"), log_stem.with_suffix(".err"))
 
     def describe(self) -> str:
-        from importlib.metadata import version
-
-        return f"omega {version('omega')} (dd {version('dd')})"
+        omega, dd = installed_versions(self.python, "omega", "dd")
+        where = "" if self.python is None else f", installed for {self.python}"
+        return f"omega {omega} (dd {dd}{where})"
 
 
 class Slugs(Tool):
@@ -185,11 +222,20 @@ def slugs_verdict(m: Measurement, call: Call) -> str | None:
     return found.pop() if len(found) == 1 else None
 
 
-def omega_problem() -> str | None:
-    """Why omega cannot run here, or None if it can."""
+def omega_problem(python: str | None = None) -> str | None:
+    """Why omega cannot run here (under ``python``, None for this interpreter), or None if it
+    can."""
+    modules = ("omega.games.gr1", "omega.symbolic.temporal", "bench.omega_peer")
+    if python is not None:
+        done = subprocess.run([*python_command(python), "-c", f"import {', '.join(modules)}"],
+                              capture_output=True, text=True, check=False, timeout=60)
+        if done.returncode != 0:
+            last = (done.stderr.strip().splitlines() or ["no message"])[-1]
+            return f"import omega failed under {python} ({last}); pip install '.[bench]' there"
+        return None
     try:
-        importlib.import_module("omega.games.gr1")
-        importlib.import_module("omega.symbolic.temporal")
+        for module in modules[:2]:
+            importlib.import_module(module)
     except ImportError as error:
         return f"import omega failed ({error}); pip install -e '.[bench]'"
     return None

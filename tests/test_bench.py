@@ -91,6 +91,34 @@ def test_mtdra_run_writes_results_table_and_plot(tmp_path: Path) -> None:
         "grid4", "mtdra", "realizability", "realizable", "1.00"]
 
 
+def test_another_interpreter_runs_the_packages_installed_for_it(tmp_path: Path) -> None:
+    # This interpreter named as "another": its mtdra is the installed one (in CI and make test,
+    # the project's venv), run with -P and without this checkout put first on the path.
+    out = tmp_path / "out"
+    done = _bench(["--sizes", "4", "--repeat", "1", "--tools", "mtdra", "--no-paper",
+                   "--python", sys.executable, "--out", str(out)], _env_without_slugs())
+    assert done.returncode == 0, done.stdout + done.stderr
+    commands = [r["command"] for r in _rows(out / "runs.csv")]
+    assert len(commands) == 2
+    assert all(c.startswith(f"{sys.executable} -P -m mtdra.cli synth ") for c in commands)
+    assert f"installed for {sys.executable}" in (out / "table.md").read_text(encoding="utf-8")
+    assert [r["verdict"] for r in _rows(out / "results.csv")] == ["realizable"] * 2
+
+
+def test_the_checkout_runs_first_on_the_path_unless_another_interpreter_is_named() -> None:
+    from bench.tools import child_env, python_command
+
+    assert python_command(None) == [sys.executable]
+    assert python_command("/opt/venv/bin/python") == ["/opt/venv/bin/python", "-P"]
+    assert child_env(None)["PYTHONPATH"].split(os.pathsep)[0] == str(ROOT)
+    assert child_env("/opt/venv/bin/python").get("PYTHONPATH") == os.environ.get("PYTHONPATH")
+
+
+def test_an_interpreter_that_is_not_there_is_a_usage_error(tmp_path: Path) -> None:
+    assert main(["--sizes", "4", "--no-paper", "--python", str(tmp_path / "none"),
+                 "--out", str(tmp_path / "out")]) == 2
+
+
 def _fake_slugs(path: Path, body: str) -> Path:
     path.write_text("#!/bin/sh\n" + body, encoding="utf-8")
     path.chmod(0o755)
