@@ -5,7 +5,7 @@ For every class it makes, ``dataclasses`` writes the methods (``__init__``, ``__
 text and compiles that text, each time the module that defines the class is imported. Python
 keeps the compiled code of modules (``.pyc`` files), not this. A 16 x 16 verdict (``mtdra
 synth``) makes 34 dataclasses, 22 of them the nodes of the syntax tree; compiling their methods
-was about 11 ms of its 120 ms (measured in `docs/performance.md`).
+was 16% of the run's instructions (97 M of 607 M; see `docs/performance.md`).
 
 ``dataclasses`` compiles and runs each text with ``exec``, which it looks up by name in its own
 module. :meth:`CodeCache.install` binds that name, in the ``dataclasses`` module only, to
