@@ -4,10 +4,6 @@
   the explicit strategy. Exit code 0 realizable, 1 unrealizable.
 * ``omega``: ``python -m bench.omega_peer TRANSLATION --phase P`` (see ``bench.omega_peer``),
   same exit codes. Present when ``import omega`` works.
-With ``--python PATH`` (``bench.cli``) the first two run under that interpreter, with the
-packages installed for it (a regular install, ``pip install .``, as users have it), instead of
-this checkout's code under the runner's own interpreter; see :func:`python_command`.
-
 * ``slugs``: the executable named by the environment variable ``SLUGS``. Its verdict is the
   line ``RESULT: Specification is realizable.`` (or ``unrealizable``) on its output. For the
   verdict alone it is called with ``--onlyRealizability`` when the binary knows that option
@@ -15,6 +11,10 @@ this checkout's code under the runner's own interpreter; see :func:`python_comma
   versions, which dropped the option and only build a strategy when asked); for the strategy
   with ``--explicitStrategy --jsonOutput``, the strategy going to standard output. Slugs solves
   Mealy games only, so it is not run on Moore instances.
+
+With ``--python PATH`` (``bench.cli``) the first two run under that interpreter, with the
+packages installed for it (a regular install, ``pip install .``, as users have it), instead of
+this checkout's code under the runner's own interpreter; see :func:`python_command`.
 """
 
 from __future__ import annotations
