@@ -234,7 +234,7 @@ def omega_problem(python: str | None = None) -> str | None:
             return f"import omega failed under {python} ({last}); pip install '.[bench]' there"
         return None
     try:
-        for module in modules[:2]:
+        for module in modules:
             importlib.import_module(module)
     except ImportError as error:
         return f"import omega failed ({error}); pip install -e '.[bench]'"
