@@ -4,6 +4,7 @@ and their files written byte for byte the same on every run."""
 from __future__ import annotations
 
 import json
+import tempfile
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -15,7 +16,7 @@ from hypothesis import strategies as st
 
 from mtdra.errors import InputError
 from mtdra.gr1 import dump_symbolic, solve
-from mtdra.gr1.symbolic_strategy import canonical_dump
+from mtdra.gr1.symbolic_strategy import bdd_json, strategy_relation
 from mtdra.spec import parse_spec
 from mtdra.spec.gr1spec import GR1Spec, InitMode, Semantics
 from verify.cli import main
@@ -65,29 +66,85 @@ def test_symbolic_strategy_files_are_the_same_on_every_run(tmp_path: Path) -> No
         "strategy.dd.json", "")
 
 
-def test_canonical_dump_keeps_the_bdds() -> None:
-    from dd import cudd
+def dd_dump(bdd: Any, roots: dict[str, Any]) -> str:
+    """The reference for ``bdd_json``: ``dd``'s own JSON dump of ``roots``, its node numbers
+    (memory addresses) replaced by 2, 3, ... in the order dd writes the nodes, the sign of a
+    complemented edge kept, the levels sorted, and a constant root written 1 or -1."""
+    with tempfile.TemporaryDirectory() as folder:
+        raw = Path(folder) / "dump.json"
+        bdd.dump(str(raw), roots, filetype="json")
+        lines = raw.read_text(encoding="utf-8").splitlines()
+    entries = [json.loads("{" + line.rstrip(",") + "}") for line in lines
+               if line not in ("{", "}") and line.strip()]
+    number: dict[int, int] = {}
+    nodes: list[tuple[int, list[Any]]] = []
+    levels: dict[str, int] = {}
+    named: dict[str, Any] = {}
+    for entry in entries:
+        if "level_of_var" in entry:
+            levels = entry["level_of_var"]
+        elif "roots" in entry:
+            named = entry["roots"]
+        else:
+            ((key, node),) = entry.items()
+            number[int(key)] = len(number) + 2
+            nodes.append((int(key), node))
 
-    bdd = cudd.BDD()
+    def renamed(ref: Any) -> Any:
+        if isinstance(ref, str):
+            return ref
+        if abs(ref) not in number:
+            return 1 if ref > 0 else -1
+        return number[ref] if ref > 0 else -number[-ref]
+
+    body = [f'"level_of_var": {json.dumps(dict(sorted(levels.items())))}',
+            f'"roots": {json.dumps({k: renamed(v) for k, v in named.items()})}']
+    for key, (level, low, high) in nodes:
+        body.append(f'"{number[key]}": {json.dumps([level, renamed(low), renamed(high)])}')
+    return "{\n" + ",\n".join(body) + "\n}\n"
+
+
+@pytest.mark.parametrize("backend", ["cudd", "autoref"])
+def test_bdd_json_is_dds_dump_renumbered_and_loads_back(backend: str, tmp_path: Path) -> None:
+    from dd import autoref, cudd
+
+    module = cudd if backend == "cudd" else autoref
+    bdd = module.BDD()
     bdd.declare("a", "b", "c")
     u = bdd.add_expr(r"(a /\ ~ b) \/ c")
     v = ~u & bdd.var("b")
-    raw = Path(__file__).parent / "_raw_dump.json"
-    try:
-        bdd.dump(str(raw), {"u": u, "v": v}, filetype="json")
-        text = canonical_dump(raw.read_text(encoding="utf-8"))
-    finally:
-        raw.unlink()
+    roots = {"u": u, "v": v, "not u": ~u, "true": bdd.true, "false": bdd.false}
+    text = bdd_json(bdd, roots)
+    assert text == dd_dump(bdd, roots)
     again = cudd.BDD()
     again.declare("a", "b", "c")
-    copy = Path(__file__).parent / "_canonical_dump.json"
-    try:
-        copy.write_text(text, encoding="utf-8")
-        roots = again.load(str(copy))
-    finally:
-        copy.unlink()
-    assert again.to_expr(roots["u"]) == again.to_expr(again.add_expr(r"(a /\ ~ b) \/ c"))
-    assert roots["v"] == ~roots["u"] & again.var("b")
+    copy = tmp_path / "copy.json"
+    copy.write_text(text, encoding="utf-8")
+    loaded = again.load(str(copy))
+    assert again.to_expr(loaded["u"]) == again.to_expr(again.add_expr(r"(a /\ ~ b) \/ c"))
+    assert loaded["v"] == ~loaded["u"] & again.var("b")
+    assert loaded["not u"] == ~loaded["u"]
+    assert (loaded["true"], loaded["false"]) == (again.true, again.false)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(spec=gr1_specs(), backend=st.sampled_from(["cudd", "autoref"]))
+def test_bdd_json_of_random_strategies_is_dds_dump_renumbered(spec: GR1Spec,
+                                                              backend: str) -> None:
+    ours, dds = both_dumps(spec, backend)
+    assert ours == dds
+
+
+def both_dumps(spec: GR1Spec, backend: str) -> tuple[str, str]:
+    """``bdd_json`` and ``dd_dump`` of the strategy's BDDs ("" twice if there is none), in a
+    function of its own so that every node is released with the manager that holds it."""
+    solution = solve(spec, backend=backend)
+    if not solution.realizable:
+        return "", ""
+    roots = {"winning": solution.winning, "not winning": ~solution.winning}
+    for j, relation in enumerate(strategy_relation(solution)):
+        roots[f"strategy[{j}]"] = relation
+    return bdd_json(solution.game.manager, roots), dd_dump(solution.game.manager, roots)
 
 
 def _rewrite(bdds: Path, change: dict[str, Callable[[Any, dict[str, Any]], Any]]) -> None:
@@ -99,10 +156,7 @@ def _rewrite(bdds: Path, change: dict[str, Callable[[Any, dict[str, Any]], Any]]
     roots = bdd.load(str(bdds))
     for name, make in change.items():
         roots[name] = make(bdd, roots)
-    raw = bdds.with_name("raw.json")
-    bdd.dump(str(raw), roots, filetype="json")
-    bdds.write_text(canonical_dump(raw.read_text(encoding="utf-8")), encoding="utf-8")
-    raw.unlink()
+    bdds.write_text(bdd_json(bdd, roots), encoding="utf-8")
 
 
 def test_a_strategy_that_forgets_its_goal_starves_one(tmp_path: Path) -> None:

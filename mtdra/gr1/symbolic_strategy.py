@@ -7,15 +7,15 @@ smallest of them), so it is a nondeterministic strategy; each of its determiniza
 The memory update is unchanged: j becomes j+1 mod n exactly when ``goals[j]`` holds on the
 transition taken.
 
-:func:`dump_symbolic` writes ``relation[j]``, ``goals[j]`` and the winning region with ``dd``'s
-JSON dump, plus a small JSON file describing the variable encoding.
+:func:`dump_symbolic` writes ``relation[j]``, ``goals[j]`` and the winning region in ``dd``'s
+JSON dump format (written here, see :func:`bdd_json`), plus a small JSON file describing the
+variable encoding.
 """
 
 from __future__ import annotations
 
 import json
-import tempfile
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -168,10 +168,7 @@ def dump_symbolic(solution: Solution, path: str | Path) -> tuple[Path, Path]:
     for j, relation in enumerate(relations):
         roots[f"strategy[{j}]"] = relation
         roots[f"goal[{j}]"] = game.sys_goals[j]
-    with tempfile.TemporaryDirectory() as folder:
-        raw = Path(folder) / "dump.json"
-        game.manager.dump(str(raw), roots, filetype="json")
-        text = canonical_dump(raw.read_text(encoding="utf-8"))
+    text = bdd_json(game.manager, roots)
     write_text_atomic(target, text)
     variables: list[dict[str, Any]] = [
         {
@@ -202,44 +199,52 @@ def dump_symbolic(solution: Solution, path: str | Path) -> tuple[Path, Path]:
     return target, meta_path
 
 
-def canonical_dump(text: str) -> str:
-    """dd's JSON dump with node numbers that do not depend on memory addresses.
+def bdd_json(manager: Manager, roots: Mapping[str, Node]) -> str:
+    """The nodes reachable from ``roots`` in ``dd``'s JSON dump format, numbered so that the
+    text does not depend on memory addresses; ``dd``'s loader reads it.
 
-    dd numbers the nodes by their addresses in memory and lists the variable levels in set
-    order, so two runs write different files for the same BDDs. The nodes keep their order
-    (children before parents, as dd's loader reads them one per line); they are numbered 2, 3,
-    ... in that order (1 and -1 mean true and false to the loader), with the sign (a
-    complemented edge) kept, and the levels are sorted. A root that is a constant is written 1
-    or -1, which dd's loader reads (dd writes an address there that it cannot read back).
+    This is the text of ``manager.dump(file, roots, filetype="json")`` with its node numbers
+    replaced, written directly: dd's own dump keeps the nodes it has written in a ``shelve``
+    database, which took a third of a 64 x 64 grid's ``--symbolic`` run. As dd does, it walks
+    the roots in order, each depth first, low child before high, writing a node after its
+    children, keyed by the node of its positive (uncomplemented) form and written with the
+    children of the first form it is met in. dd numbers the nodes by their addresses; here
+    they are numbered 2, 3, ... in the order written (1 and -1 mean true and false to the
+    loader), a negative number being a complemented edge. The variable levels are sorted by
+    name. A root that is a constant is written 1 or -1 (dd writes an address there that its
+    loader cannot read back).
     """
-    lines = text.splitlines()
-    entries = [json.loads("{" + line.rstrip(",") + "}") for line in lines
-               if line not in ("{", "}") and line.strip()]
+    constants = (manager.true, manager.false)
     number: dict[int, int] = {}
-    nodes: list[tuple[int, list[Any]]] = []
-    levels: dict[str, int] = {}
-    roots: dict[str, Any] = {}
-    for entry in entries:
-        if "level_of_var" in entry:
-            levels = entry["level_of_var"]
-        elif "roots" in entry:
-            roots = entry["roots"]
-        else:
-            ((key, node),) = entry.items()
-            number[int(key)] = len(number) + 2  # dd's loader reads 1 and -1 as constants
-            nodes.append((int(key), node))
+    levels = dict(sorted((v, manager.level_of_var(v)) for v in manager.vars))
+    lines = [f'"level_of_var": {json.dumps(levels)}', ""]
+    named = {name: _json_edge(u, constants, number, lines) for name, u in roots.items()}
+    written = {name: ref if isinstance(ref, int) else _ROOT[ref] for name, ref in named.items()}
+    lines[1] = f'"roots": {json.dumps(written)}'
+    return "{\n" + ",\n".join(lines) + "\n}\n"
 
-    def renamed(ref: Any) -> Any:
-        if isinstance(ref, str):
-            return ref
-        if abs(ref) not in number:
-            # A constant root: dd writes the address of CUDD's one constant node (negated for
-            # false), which its own loader cannot read; the loader reads 1 and -1.
-            return 1 if ref > 0 else -1
-        return number[ref] if ref > 0 else -number[-ref]
 
-    body = [f'"level_of_var": {json.dumps(dict(sorted(levels.items())))}',
-            f'"roots": {json.dumps({k: renamed(v) for k, v in roots.items()})}']
-    for key, (level, low, high) in nodes:
-        body.append(f'"{number[key]}": {json.dumps([level, renamed(low), renamed(high)])}')
-    return "{\n" + ",\n".join(body) + "\n}\n"
+_ROOT = {"T": 1, "F": -1}
+"""How a constant root is written."""
+
+
+def _json_edge(u: Node, constants: tuple[Node, Node], number: dict[int, int],
+               lines: list[str]) -> int | str:
+    """The reference to ``u`` in :func:`bdd_json`'s text, writing its nodes first if new.
+
+    A function of the module, not a closure calling itself: such a closure is a reference
+    cycle, freed only by the collector, which may free the manager before the nodes it holds.
+    """
+    if u == constants[0]:
+        return "T"
+    if u == constants[1]:
+        return "F"
+    negated = u.negated
+    k = int(~u if negated else u)
+    n = number.get(k)
+    if n is None:
+        low = _json_edge(u.low, constants, number, lines)
+        high = _json_edge(u.high, constants, number, lines)
+        n = number[k] = len(number) + 2
+        lines.append(f'"{n}": {json.dumps([u.level, low, high])}')
+    return -n if negated else n
