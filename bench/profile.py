@@ -1,7 +1,8 @@
 """Where ``mtdra synth`` spends its time: per phase, per kind of code and per BDD operation.
 
-``python -m bench.profile SPEC [-o STRATEGY] [--rate HZ] [--runs N] [--raw FILE]`` runs
-``mtdra synth SPEC`` (with ``-o`` it writes the strategy too; ``--runs`` times, samples pooled)
+``python -m bench.profile SPEC [-o STRATEGY | --symbolic FILE] [--rate HZ] [--runs N] [--raw
+FILE]`` runs ``mtdra synth SPEC`` (with ``-o`` it writes the explicit strategy too, with
+``--symbolic`` the strategy as BDDs; ``--runs`` times, samples pooled)
 under py-spy (``pip install py-spy``; it is not one of mtdra's dependencies), sampling native
 frames as well as Python ones, and prints three tables from the samples:
 
@@ -32,7 +33,7 @@ from pathlib import Path
 
 PHASES = (
     # (name, a function on the stack that marks it), the first found from the top wins.
-    ("write the file", ("json_chunks", "item_blocks", "write_chunks_atomic")),
+    ("write the file", ("json_chunks", "item_blocks", "write_chunks_atomic", "bdd_json")),
     ("extract: number the states", ("_number",)),
     ("extract: enumerate transitions", ("_assignments", "_arrays")),
     ("extract: smallest answers", ("smallest_answers",)),
@@ -154,7 +155,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m bench.profile", description=__doc__.split(
         "\n")[0])
     parser.add_argument("spec", nargs="?", help="the .gr1 specification to synthesize")
-    parser.add_argument("-o", "--output", help="also write the strategy (synthesis)")
+    written = parser.add_mutually_exclusive_group()
+    written.add_argument("-o", "--output", help="also write the explicit strategy (synthesis)")
+    written.add_argument("--symbolic", metavar="FILE",
+                         help="also write the strategy as BDDs (synthesis, symbolic)")
     parser.add_argument("--rate", type=int, default=250, help="samples per second (250)")
     parser.add_argument("--runs", type=int, default=1,
                         help="run it this many times and pool the samples (1); on a shared "
@@ -180,6 +184,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     synth = [sys.executable, "-m", "mtdra.cli", "synth", args.spec]
     if args.output:
         synth += ["-o", args.output]
+    if args.symbolic:
+        synth += ["--symbolic", args.symbolic]
     samples: list[str] = []
     with tempfile.TemporaryDirectory() as folder:
         raw = Path(folder) / "samples.txt"

@@ -232,6 +232,11 @@ def test_the_profile_tables_classify_each_sample() -> None:
     assert "| write the file | 20.0% | 0.0% | 0.0% | 0.0% | 10.0% | 10.0% |" in text
     assert "outside CUDD: 20.0%; in the Python interpreter: 10.0%" in text
     assert "| cudd_and_exists | 60.0% |" in text and "| __and__ | 20.0% |" in text
+    # writing a symbolic strategy (mtdra synth --symbolic)
+    symbolic = ("main (mtdra/cli.py:73);dump_symbolic (mtdra/gr1/symbolic_strategy.py:170);"
+                "bdd_json (mtdra/gr1/symbolic_strategy.py:220);_json_edge (mtdra/gr1/symbolic_"
+                "strategy.py:245) 1")
+    assert "| write the file | 100.0% |" in tables(parse_raw([symbolic]))
 
 
 def test_sources_are_byte_compiled_before_the_runs(tmp_path: Path) -> None:
