@@ -35,6 +35,8 @@ from bench.report import (
 )
 from bench.runner import ERROR, Schedule, disagreements, run_schedule
 from bench.tools import (
+    DEFAULT_PHASES,
+    PHASES,
     TOOL_NAMES,
     Mtdra,
     Omega,
@@ -72,6 +74,15 @@ def _tools(text: str) -> list[str]:
     return list(dict.fromkeys(names))
 
 
+def _phases(text: str) -> tuple[str, ...]:
+    names = [part.strip() for part in text.split(",") if part.strip()]
+    unknown = [n for n in names if n not in PHASES]
+    if unknown or not names:
+        raise argparse.ArgumentTypeError(
+            f"unknown phase {', '.join(unknown) or '(none)'}; choose from {','.join(PHASES)}")
+    return tuple(p for p in PHASES if p in names)
+
+
 def _positive(text: str) -> float:
     try:
         value = float(text)
@@ -96,8 +107,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="python -m bench",
         description="Measure mtdra, omega and Slugs on the n x n scaling family and the "
-                    "paper's Example 1: the verdict alone (realizability) and the strategy "
-                    "(synthesis), each run in a fresh process.")
+                    "paper's Example 1: the verdict alone (realizability), the verdict and "
+                    "an explicit strategy (synthesis), and, if asked, the verdict and a "
+                    "symbolic strategy (symbolic), each run in a fresh process.")
     parser.add_argument("--sizes", type=_sizes, default=[16, 32, 64, 128], metavar="N,N,...",
                         help="grid sizes of the scaling family (default: 16,32,64,128; "
                              "an empty list for none)")
@@ -110,6 +122,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help="tools to measure, in the order they take turns (default: "
                              "mtdra,omega,slugs; omega needs 'import omega' to work, slugs "
                              "the environment variable SLUGS)")
+    parser.add_argument("--phases", type=_phases, default=DEFAULT_PHASES, metavar="P,P,...",
+                        help="what to measure, from realizability,synthesis,symbolic, measured "
+                             "in that order (default: realizability,synthesis)")
     parser.add_argument("--out", type=Path, default=Path("out/bench"), metavar="DIR",
                         help="output folder (default: out/bench)")
     parser.add_argument("--python", metavar="PATH",
@@ -158,7 +173,7 @@ def _command_line(argv: Sequence[str]) -> str:
     return prefix + shlex.join(["python", "-m", "bench", *argv])
 
 
-def _standing_notes(tools: list[Tool], repeat: int) -> list[str]:
+def _standing_notes(tools: list[Tool], repeat: int, phases: Sequence[str]) -> list[str]:
     names = {t.name for t in tools}
     notes = [
         f"Times are wall times of a fresh process (median and minimum of {repeat} runs), "
@@ -167,6 +182,9 @@ def _standing_notes(tools: list[Tool], repeat: int) -> list[str]:
         "realizability: the verdict only; synthesis: the verdict and a strategy. mtdra "
         "(`mtdra synth SPEC -o strategy.json`) writes an explicit strategy (reachable states), "
         "and so does Slugs (`--explicitStrategy --jsonOutput`).",
+        *(["symbolic: the verdict and a strategy as BDDs, not listing states: mtdra `mtdra "
+           "synth SPEC --symbolic FILE`, Slugs `--symbolicStrategy SPEC FILE`, omega its "
+           "synthesis again."] if "symbolic" in phases else []),
         "A run over the time limit is killed and shown as `> T s`; that tool's remaining "
         "repetitions, and its runs of the same phase on larger grids, are skipped (after a "
         "timeout of the verdict, also its strategy).",
@@ -219,7 +237,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         files = prepare(instance, out / "instances", slugs="slugs" in names,
                         omega="omega" in names)
         prepared.append((instance, files))
-    schedule = Schedule(prepared, tools, args.repeat, args.timeout, out / "runs", python)
+    schedule = Schedule(prepared, tools, args.repeat, args.timeout, out / "runs", python,
+                        args.phases)
     results, records = run_schedule(schedule, _progress)
 
     disagree = disagreements(results)
@@ -232,7 +251,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 else installed_versions(python, "python")[0]),
         cpus=os.cpu_count() or 0,
         tools=[t.describe() for t in tools],
-        notes=notes + _standing_notes(tools, args.repeat),
+        notes=notes + _standing_notes(tools, args.repeat, args.phases),
     )
     write_results_csv(out / "results.csv", results, args.timeout)
     write_runs_csv(out / "runs.csv", records)

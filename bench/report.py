@@ -172,7 +172,7 @@ def write_plot(path: Path, results: Sequence[Result], timeout: float | None) -> 
     for r in grid:
         series.setdefault((r.tool, r.phase), []).append(r)
     colours = {"mtdra": "tab:blue", "omega": "tab:orange", "slugs": "tab:green"}
-    styles = {"realizability": "-", "synthesis": "--"}
+    styles = {"realizability": "-", "synthesis": "--", "symbolic": "-."}
     sizes = sorted({r.instance.n for r in grid if r.instance.n is not None})
     for (tool, phase), rows in series.items():
         points = [(r.instance.n, r.median) for r in rows

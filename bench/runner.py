@@ -21,7 +21,7 @@ from pathlib import Path
 
 from bench.instances import Files, Instance
 from bench.measure import Measurer
-from bench.tools import PHASES, Tool, child_env
+from bench.tools import DEFAULT_PHASES, Tool, child_env
 
 OK = "ok"
 TIMEOUT = "timeout"
@@ -99,6 +99,8 @@ class Schedule:
     python: str | None = None
     """The interpreter of the Python tools (``bench.tools.python_command``); None for this
     checkout under the runner's own."""
+    phases: tuple[str, ...] = DEFAULT_PHASES
+    """Measured in this order on each instance (``bench.tools.PHASES``)."""
 
 
 def run_schedule(schedule: Schedule,
@@ -108,7 +110,7 @@ def run_schedule(schedule: Schedule,
     with Measurer() as measurer:
         for instance, files in schedule.instances:
             stopped_here: set[str] = set()  # tools whose verdict timed out on this instance
-            for phase in PHASES:
+            for phase in schedule.phases:
                 state.results += state.run_phase(measurer, instance, files, phase, stopped_here)
     return state.results, state.records
 
@@ -123,7 +125,8 @@ class _State:
         self.records: list[RunRecord] = []
         self.given_up: set[tuple[str, str]] = set()  # (tool, phase) skipped on larger grids
         self.env = child_env(schedule.python)
-        self.total = sum(schedule.repeat * len(PHASES) for instance, _ in schedule.instances
+        self.total = sum(schedule.repeat * len(schedule.phases)
+                         for instance, _ in schedule.instances
                          for t in schedule.tools if t.applies(instance))
 
     def run_phase(self, measurer: Measurer, instance: Instance, files: Files, phase: str,
@@ -135,7 +138,7 @@ class _State:
             if instance.family == "grid" and (t.name, phase) in self.given_up:
                 rows[t.name].status = SKIPPED
                 rows[t.name].note = "a smaller grid timed out"
-            elif phase == "synthesis" and t.name in stopped_here:
+            elif phase != "realizability" and t.name in stopped_here:
                 rows[t.name].status = SKIPPED
                 rows[t.name].note = "the verdict timed out"
         for rep in range(1, self.schedule.repeat + 1):
@@ -148,7 +151,7 @@ class _State:
 
     def _give_up(self, tool: str, instance: Instance, phase: str,
                  stopped_here: set[str]) -> None:
-        later = [phase, "synthesis"] if phase == "realizability" else [phase]
+        later = list(self.schedule.phases) if phase == "realizability" else [phase]
         if phase == "realizability":
             stopped_here.add(tool)
         if instance.family == "grid":

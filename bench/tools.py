@@ -1,15 +1,18 @@
 """The tools that are measured: how to call each one, and how to read its verdict.
 
 * ``mtdra``: ``mtdra synth SPEC --semantics S`` for the verdict; with ``-o strategy.json`` for
-  the explicit strategy. Exit code 0 realizable, 1 unrealizable.
+  the explicit strategy, with ``--symbolic FILE`` for the strategy as BDDs. Exit code 0
+  realizable, 1 unrealizable.
 * ``omega``: ``python -m bench.omega_peer TRANSLATION --phase P`` (see ``bench.omega_peer``),
-  same exit codes. Present when ``import omega`` works.
+  same exit codes; its strategy is always symbolic, so both strategy phases run its
+  ``synthesis``. Present when ``import omega`` works.
 * ``slugs``: the executable named by the environment variable ``SLUGS``. Its verdict is the
   line ``RESULT: Specification is realizable.`` (or ``unrealizable``) on its output. For the
   verdict alone it is called with ``--onlyRealizability`` when the binary knows that option
   (older versions; without it they build a strategy) and with the file alone otherwise (newer
   versions, which dropped the option and only build a strategy when asked); for the strategy
-  with ``--explicitStrategy --jsonOutput``, the strategy going to standard output. Slugs solves
+  with ``--explicitStrategy --jsonOutput``, the strategy going to standard output; for the
+  symbolic strategy with ``--symbolicStrategy FILE OUT``, the BDD going to OUT. Slugs solves
   Mealy games only, so it is not run on Moore instances.
 
 With ``--python PATH`` (``bench.cli``) the first two run under that interpreter, with the
@@ -32,7 +35,10 @@ from bench.instances import Files, Instance
 from bench.measure import Measurement, run_measured
 
 ROOT = Path(__file__).resolve().parent.parent
-PHASES = ("realizability", "synthesis")
+PHASES = ("realizability", "synthesis", "symbolic")
+"""What a run measures: the verdict alone, the verdict and an explicit strategy (listing the
+reachable states), the verdict and a symbolic strategy (BDDs)."""
+DEFAULT_PHASES = ("realizability", "synthesis")
 TOOL_NAMES = ("mtdra", "omega", "slugs")
 REALIZABLE = "realizable"
 UNREALIZABLE = "unrealizable"
@@ -157,6 +163,8 @@ class Mtdra(Tool):
                    "--semantics", instance.semantics]
         if phase == "synthesis":
             command += ["-o", str(log_stem.parent / "mtdra-strategy.json")]
+        elif phase == "symbolic":
+            command += ["--symbolic", str(log_stem.parent / "mtdra-strategy.bdd.json")]
         return Call(command, log_stem.with_suffix(".out"), log_stem.with_suffix(".err"))
 
     def describe(self) -> str:
@@ -174,7 +182,7 @@ class Omega(Tool):
     def call(self, instance: Instance, files: Files, phase: str, log_stem: Path) -> Call:
         assert files.omega is not None, "the instance was prepared without omega's translation"
         command = [*python_command(self.python), "-m", "bench.omega_peer", str(files.omega),
-                   "--phase", phase]
+                   "--phase", "realizability" if phase == "realizability" else "synthesis"]
         return Call(command, log_stem.with_suffix(".out"), log_stem.with_suffix(".err"))
 
     def describe(self) -> str:
@@ -198,6 +206,10 @@ class Slugs(Tool):
         if phase == "synthesis":
             return Call([self.binary, "--explicitStrategy", "--jsonOutput", str(files.slugsin)],
                         log_stem.parent / "slugs-strategy.json", log_stem.with_suffix(".err"))
+        if phase == "symbolic":
+            return Call([self.binary, "--symbolicStrategy", str(files.slugsin),
+                         str(log_stem.parent / "slugs-strategy.bdd")],
+                        log_stem.with_suffix(".out"), log_stem.with_suffix(".err"))
         flags = ["--onlyRealizability"] if self.only_realizability else []
         return Call([self.binary, *flags, str(files.slugsin)], log_stem.with_suffix(".out"),
                     log_stem.with_suffix(".err"))

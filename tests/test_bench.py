@@ -91,6 +91,37 @@ def test_mtdra_run_writes_results_table_and_plot(tmp_path: Path) -> None:
         "grid4", "mtdra", "realizability", "realizable", "1.00"]
 
 
+def test_the_symbolic_phase_alone_writes_the_strategy_as_bdds(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    done = _bench(["--sizes", "4", "--repeat", "1", "--tools", "mtdra", "--no-paper",
+                   "--phases", "symbolic", "--out", str(out)], _env_without_slugs())
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert [(r["phase"], r["status"], r["verdict"]) for r in _rows(out / "results.csv")] == [
+        ("symbolic", "ok", "realizable")]
+    (command,) = [r["command"] for r in _rows(out / "runs.csv")]
+    strategy = out / "runs" / "grid4" / "mtdra-strategy.bdd.json"
+    assert command.endswith(f"--symbolic {strategy}")
+    assert set(json.loads(strategy.read_text(encoding="utf-8"))["roots"]) == {
+        "winning", "strategy[0]", "goal[0]"}
+    assert "symbolic: the verdict and a strategy as BDDs" in (out / "table.md").read_text(
+        encoding="utf-8")
+
+
+def test_omegas_symbolic_phase_is_its_synthesis(tmp_path: Path) -> None:
+    from bench.tools import Omega
+
+    files = Files(tmp_path / "g.yaml", tmp_path / "g.gr1", None, tmp_path / "g.omega.json")
+    phases = [Omega().call(_grid(4), files, phase, tmp_path / "omega").command[-2:]
+              for phase in ("realizability", "synthesis", "symbolic")]
+    assert phases == [["--phase", "realizability"], ["--phase", "synthesis"],
+                      ["--phase", "synthesis"]]
+
+
+@pytest.mark.parametrize("phases", ["", "symbolic,proof"])
+def test_an_unknown_phase_is_a_usage_error(phases: str, tmp_path: Path) -> None:
+    assert main(["--phases", phases, "--out", str(tmp_path / "out")]) == 2
+
+
 def test_another_interpreter_runs_the_packages_installed_for_it(tmp_path: Path) -> None:
     # This interpreter named as "another": its mtdra is the installed one (in CI and make test,
     # the project's venv), run with -P and without this checkout put first on the path.
@@ -142,20 +173,22 @@ def test_fake_slugs_is_picked_up_and_takes_turns_with_mtdra(
     monkeypatch.setattr(Mtdra, "call", instant)
     out = tmp_path / "out"
     code = main(["--sizes", "4", "--repeat", "2", "--tools", "mtdra,slugs", "--no-paper",
-                 "--out", str(out)])
+                 "--phases", "symbolic,synthesis,realizability", "--out", str(out)])
     assert code == 0
     runs = _rows(out / "runs.csv")
     assert [(r["tool"], r["phase"], r["repetition"]) for r in runs] == [
-        (tool, phase, rep) for phase in ("realizability", "synthesis") for rep in ("1", "2")
-        for tool in ("mtdra", "slugs")]
+        (tool, phase, rep) for phase in ("realizability", "synthesis", "symbolic")
+        for rep in ("1", "2") for tool in ("mtdra", "slugs")]
     assert {r["verdict"] for r in runs} == {"realizable"}
     calls = log.read_text(encoding="utf-8").splitlines()
     assert calls[0].startswith("--onlyRealizability ")  # the probe, which it answers
     assert calls[1] == f"--onlyRealizability {out / 'instances' / 'grid4.slugsin'}"
-    assert calls[-1].startswith("--explicitStrategy --jsonOutput ")
+    assert calls[-3].startswith("--explicitStrategy --jsonOutput ")
+    assert calls[-1] == (f"--symbolicStrategy {out / 'instances' / 'grid4.slugsin'} "
+                         f"{out / 'runs' / 'grid4' / 'slugs-strategy.bdd'}")
     slugs_rows = [r for r in _rows(out / "results.csv") if r["tool"] == "slugs"]
     assert [(r["phase"], r["status"], r["runs"]) for r in slugs_rows] == [
-        ("realizability", "ok", "2"), ("synthesis", "ok", "2")]
+        ("realizability", "ok", "2"), ("synthesis", "ok", "2"), ("symbolic", "ok", "2")]
     assert "Slugs" in (out / "table.md").read_text(encoding="utf-8")
 
 
