@@ -13,13 +13,14 @@ import json
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 from scenario_gen import scenarios
 
 from mtdra.gr1 import counterstrategy, solve, synthesize
 from mtdra.gr1.exclusive import (
     ExclusiveGroup,
+    _one_of,
     compress,
     expand_counterstrategy,
     expand_strategy,
@@ -35,7 +36,7 @@ from mtdra.strategy import ExplicitStrategy
 from verify.objective import check_objective
 from verify.strategy_check import check_strategy
 from verify.strategy_file import read_strategy
-from verify.symbolic_check import check_strategy_symbolically
+from verify.symbolic_check import check_strategy_symbolically, check_symbolic_strategy
 
 ROOT = Path(__file__).resolve().parent.parent
 PAPER = ROOT / "examples" / "paper_example1.yaml"
@@ -255,6 +256,51 @@ def test_counterstrategies_expand_to_the_plain_one(
     assert expanded.to_json() == counterstrategy(original).to_json()
 
 
+def _symbolic_files(spec: GR1Spec, folder: Path, semantics: Semantics, init: InitMode,
+                    groups: tuple[ExclusiveGroup, ...]) -> tuple[Path, Path] | None:
+    from mtdra.gr1 import dump_symbolic
+
+    solution = solve(compress(spec, groups), semantics, init)
+    if not solution.realizable:
+        return None
+    return dump_symbolic(solution, folder / "strategy.dd.json", spec, groups)
+
+
+@SLOW
+@given(scenario=SMALL_SCENARIOS,
+       semantics=st.sampled_from(list(Semantics)), init=st.sampled_from(list(InitMode)))
+def test_random_one_hot_symbolic_strategies_speak_of_the_booleans(
+    scenario: Scenario, semantics: Semantics, init: InitMode,
+    tmp_path_factory: pytest.TempPathFactory,
+) -> None:
+    """Solved with groups, the symbolic strategy is one of the original spec for the
+    independent verifier, and its winning region is the plain solver's at exclusive states."""
+    from dd import cudd
+
+    spec = parse_spec(generate_onehot(scenario))
+    groups = find_groups(spec)
+    assume(groups)  # grids of fewer than three cells have none
+    folder = tmp_path_factory.mktemp("onehot")
+    files = _symbolic_files(spec, folder, semantics, init, groups)
+    plain_folder = folder / "plain"
+    plain_folder.mkdir()
+    plain = _symbolic_files(spec, plain_folder, semantics, init, ())
+    assert (files is None) == (plain is None)
+    if files is None or plain is None:
+        return
+    meta = json.loads(files[1].read_text(encoding="utf-8"))
+    assert [v["name"] for v in meta["variables"]] == [v.name for v in spec.variables]
+    result = check_symbolic_strategy(meta, str(files[0]), spec)
+    assert result.ok, result.report()
+    bdd = cudd.BDD()
+    ours, theirs = bdd.load(str(files[0])), bdd.load(str(plain[0]))
+    exclusive = bdd.true
+    for group in groups:
+        exclusive &= _one_of(bdd, [bdd.var(member) for member in group.members])
+    assert ours["winning"] == theirs["winning"] & exclusive
+    del ours, theirs, exclusive
+
+
 SMALL = Scenario(name="small", rows=3, cols=4, targets=((1, 4), (3, 2)), attacker=(1, 1),
                  defenders=((3, 4),), obstacles=frozenset({(2, 2)}),
                  rules=Rules(False, False, Capture.SAME_CELL, 4), semantics=Semantics.MEALY)
@@ -321,3 +367,27 @@ def test_synth_solves_groups_as_integers_and_writes_the_same_files(tmp_path: Pat
                     in report) == exclusive
             written.append(target.read_bytes())
         assert written[0] == written[1]
+
+
+def test_synth_writes_a_one_hot_symbolic_strategy_in_the_booleans(tmp_path: Path) -> None:
+    """`mtdra synth --symbolic` solves the groups as integers too; the files name the spec's
+    own variables, pass the verifier and are the same bytes on a second run."""
+    import io
+
+    from mtdra.commands.synth import SynthOptions, synth
+    from verify.cli import main as verify
+
+    spec = parse_spec(generate_onehot(load_scenario(PAPER)), "paper_example1.gr1")
+    written = []
+    for run in ("first", "second"):
+        target = tmp_path / run / "strategy.dd.json"
+        target.parent.mkdir()
+        out = io.StringIO()
+        assert synth(spec, SynthOptions(symbolic=str(target)), out) == 0
+        assert "exclusive groups solved as integers: d (48 booleans), a (48 booleans)" in (
+            out.getvalue())
+        meta = json.loads(target.with_name(target.name + ".vars.json").read_text())
+        assert meta["variables"][0]["digits"] == [spec.variables[0].name]
+        assert verify([str(target)]) == 0
+        written.append(target.read_bytes())
+    assert written[0] == written[1]

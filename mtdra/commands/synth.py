@@ -118,12 +118,10 @@ def synth(spec: GR1Spec, options: SynthOptions, out: TextIO) -> int:
 
     if options.output is not None and options.output == options.counterstrategy:
         raise InputError("-o and --counterstrategy name the same file")
-    # Groups of exclusive booleans are solved as one integer each, and the strategy is
-    # written back in the spec's own variables. Not for --symbolic: its BDD file describes
-    # the encoding it was solved in, which must be the spec's own.
+    # Groups of exclusive booleans are solved as one integer each, and the strategy (explicit,
+    # symbolic or the counterstrategy) is written back in the spec's own variables.
     started = time.perf_counter()
-    groups = find_groups(spec, options.backend) if (
-        options.exclusive and options.symbolic is None) else ()
+    groups = find_groups(spec, options.backend) if options.exclusive else ()
     grouping = time.perf_counter() - started
     solution = solve(compress(spec, groups) if groups else spec, options.semantics,
                      options.init, options.backend, options.reorder,
@@ -177,7 +175,7 @@ def synth(spec: GR1Spec, options: SynthOptions, out: TextIO) -> int:
             started = time.perf_counter()
             from mtdra.gr1.symbolic_strategy import dump_symbolic
 
-            files = dump_symbolic(solution, options.symbolic)
+            files = dump_symbolic(solution, options.symbolic, spec, groups)
             seconds["symbolic"] = time.perf_counter() - started
             out.write(f"symbolic strategy -> {files[0]}, {files[1]}\n")
     elif options.counterstrategy is not None:

@@ -94,6 +94,7 @@ from mtdra.spec.ast import (
 )
 from mtdra.spec.gr1spec import GR1Part, GR1Spec, InitMode, Kind, Semantics, Variable
 from mtdra.symbolic import Compiler, Manager, Node, VarTable, make_manager
+from mtdra.symbolic.encoding import PRIME
 
 if TYPE_CHECKING:
     # Needed only to write strategies back; imported there, so that finding groups before a
@@ -217,13 +218,8 @@ def _implies(m: Manager, u: Node, v: Node) -> bool:
 
 
 def _exactly_one(table: VarTable, members: Sequence[str], primed: bool) -> Node:
-    """Exactly one of the boolean ``members`` is true (a BDD linear in their number)."""
-    m = table.manager
-    none, one = m.true, m.false
-    for name in members:
-        x = table.var(name, primed)
-        none, one = none & ~x, (one & ~x) | (none & x)
-    return one
+    """Exactly one of the boolean ``members`` is true."""
+    return _one_of(table.manager, [table.var(name, primed) for name in members])
 
 
 def _conjuncts(formula: Expr) -> list[Expr]:
@@ -528,6 +524,51 @@ def expand_counterstrategy(
 
 
 # --- the whole pipeline ----------------------------------------------------------------------
+
+
+def expand_symbolic(table: VarTable, roots: Mapping[str, Node],
+                    groups: Sequence[ExclusiveGroup]) -> dict[str, Node]:
+    """The BDDs of a symbolic strategy of ``compress(spec, groups)`` (``table`` its variables)
+    over ``spec``'s own: each group's members are declared in the same manager (current and
+    next, after every other variable) and take the place of its integer, whose digit p (most
+    significant first, value = code) becomes the disjunction of the members whose code has
+    that digit set. Each root then holds only at exclusive states (every group exactly one
+    member true), for the current state, and for the next state where it reads next values:
+    these are the states the compressed game speaks of (the module docstring's h), and the
+    only ones a play from the start reaches."""
+    from mtdra.gr1.symbolic_strategy import disjunction
+
+    m = table.manager
+    substitution: dict[str, Node] = {}
+    exclusive = {False: m.true, True: m.true}
+    next_digits: set[str] = set()
+    for group in groups:
+        for primed in (False, True):
+            names = [member + (PRIME if primed else "") for member in group.members]
+            m.declare(*names)
+            members = [m.var(name) for name in names]
+            digits = table.digits(group.name, primed)
+            for p, digit in enumerate(digits):
+                bit = len(digits) - 1 - p
+                substitution[digit] = disjunction(
+                    m, [x for code, x in enumerate(members) if code >> bit & 1])
+            exclusive[primed] &= _one_of(m, members)
+            if primed:
+                next_digits.update(digits)
+    expanded: dict[str, Node] = {}
+    for name, u in roots.items():
+        reads_next = not next_digits.isdisjoint(m.support(u))
+        expanded[name] = (m.let(substitution, u) & exclusive[False]
+                          & (exclusive[True] if reads_next else m.true))
+    return expanded
+
+
+def _one_of(m: Manager, members: Sequence[Node]) -> Node:
+    """Exactly one of ``members`` is true (a BDD linear in their number)."""
+    none, one = m.true, m.false
+    for x in members:
+        none, one = none & ~x, (one & ~x) | (none & x)
+    return one
 
 
 def synthesize_exclusive(

@@ -18,12 +18,16 @@ import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from mtdra.gr1.solver import Solution
-from mtdra.spec.gr1spec import Semantics
+from mtdra.spec.gr1spec import GR1Spec, Semantics
 from mtdra.strategy import write_text_atomic
 from mtdra.symbolic import Manager, Node
+from mtdra.symbolic.encoding import PRIME
+
+if TYPE_CHECKING:
+    from mtdra.gr1.exclusive import ExclusiveGroup
 
 
 def strategy_relation(solution: Solution) -> tuple[Node, ...]:
@@ -153,23 +157,40 @@ def disjunction(manager: Manager, nodes: Sequence[Node]) -> Node:
     return layer[0]
 
 
-def dump_symbolic(solution: Solution, path: str | Path) -> tuple[Path, Path]:
+def dump_symbolic(solution: Solution, path: str | Path, spec: GR1Spec | None = None,
+                  groups: Sequence[ExclusiveGroup] = ()) -> tuple[Path, Path]:
     """Write the symbolic strategy to ``path`` (dd JSON) and ``path.vars.json``; return both.
 
     The roots are ``strategy[j]``, ``goal[j]`` (J_s^j) and ``winning``. The variables file
     lists each specification variable with its owner, domain and BDD variable names (current
     and next), most significant digit first, in the encoding of ``mtdra.symbolic.encoding``,
     and holds the spec's text, so that ``mtdra-verify`` can check the strategy on its own.
+
+    With ``groups``, ``solution`` is that of ``compress(spec, groups)``
+    (``mtdra.gr1.exclusive``), and the file speaks of ``spec``'s own variables: each group's
+    booleans in place of its integer (:func:`mtdra.gr1.exclusive.expand_symbolic`).
     """
     target = Path(path)
-    relations = strategy_relation(solution)
     game = solution.game
     roots: dict[str, Node] = {"winning": solution.winning}
+    relations = strategy_relation(solution)
     for j, relation in enumerate(relations):
         roots[f"strategy[{j}]"] = relation
         roots[f"goal[{j}]"] = game.sys_goals[j]
-    text = bdd_json(game.manager, roots)
-    write_text_atomic(target, text)
+    digits = {v.name: (game.table.digits(v.name), game.table.digits(v.name, primed=True))
+              for v in game.spec.variables}
+    written = game.spec
+    if groups:
+        from mtdra.gr1.exclusive import expand_symbolic
+
+        assert spec is not None, "groups need the spec they were found in"
+        roots = expand_symbolic(game.table, roots, groups)
+        written = spec
+        for group in groups:
+            for member in group.members:
+                digits[member] = ((member,), (member + PRIME,))
+    listed = [d for v in written.variables for pair in digits[v.name] for d in pair]
+    text = bdd_json(game.manager, roots, listed)
     variables: list[dict[str, Any]] = [
         {
             "name": v.name,
@@ -177,10 +198,10 @@ def dump_symbolic(solution: Solution, path: str | Path) -> tuple[Path, Path]:
             "type": "bool" if v.is_bool else "int",
             "lo": v.lo,
             "hi": v.hi,
-            "digits": list(game.table.digits(v.name)),
-            "next_digits": list(game.table.digits(v.name, primed=True)),
+            "digits": list(digits[v.name][0]),
+            "next_digits": list(digits[v.name][1]),
         }
-        for v in game.spec.variables
+        for v in written.variables
     ]
     meta = {
         "format": "mtdra-symbolic-strategy",
@@ -191,15 +212,16 @@ def dump_symbolic(solution: Solution, path: str | Path) -> tuple[Path, Path]:
         "encoding": "value - lo in binary, most significant digit first",
         "variables": variables,
         "goals": len(relations),
-        "spec": {"name": game.spec.name, "filename": game.spec.filename,
-                 "text": game.spec.source},
+        "spec": {"name": written.name, "filename": written.filename, "text": written.source},
     }
+    write_text_atomic(target, text)
     meta_path = target.with_name(target.name + ".vars.json")
     write_text_atomic(meta_path, json.dumps(meta, indent=1) + "\n")
     return target, meta_path
 
 
-def bdd_json(manager: Manager, roots: Mapping[str, Node]) -> str:
+def bdd_json(manager: Manager, roots: Mapping[str, Node],
+             listed: Sequence[str] | None = None) -> str:
     """The nodes reachable from ``roots`` in ``dd``'s JSON dump format, numbered so that the
     text does not depend on memory addresses; ``dd``'s loader reads it.
 
@@ -212,33 +234,41 @@ def bdd_json(manager: Manager, roots: Mapping[str, Node]) -> str:
     they are numbered 2, 3, ... in the order written (1 and -1 mean true and false to the
     loader), a negative number being a complemented edge. The variable levels are sorted by
     name. A root that is a constant is written 1 or -1 (dd writes an address there that its
-    loader cannot read back).
+    loader cannot read back). With ``listed``, only those variables are written with their
+    levels (dd writes all of the manager's); raises ``ValueError`` if a root depends on
+    another.
     """
     constants = (manager.true, manager.false)
     number: dict[int, int] = {}
-    levels = dict(sorted((v, manager.level_of_var(v)) for v in manager.vars))
+    names = manager.vars if listed is None else set(listed)
+    if listed is not None:
+        outside = set().union(*(manager.support(u) for u in roots.values())) - names
+        if outside:
+            raise ValueError(f"the roots depend on unlisted variables: {sorted(outside)}")
+    levels = dict(sorted((v, manager.level_of_var(v)) for v in names))
     lines = [f'"level_of_var": {json.dumps(levels)}', ""]
     named = {name: _json_edge(u, constants, number, lines) for name, u in roots.items()}
-    written = {name: ref if isinstance(ref, int) else _ROOT[ref] for name, ref in named.items()}
+    written = {name: _ROOT.get(ref) or int(ref) for name, ref in named.items()}
     lines[1] = f'"roots": {json.dumps(written)}'
     return "{\n" + ",\n".join(lines) + "\n}\n"
 
 
-_ROOT = {"T": 1, "F": -1}
+_ROOT = {'"T"': 1, '"F"': -1}
 """How a constant root is written."""
 
 
 def _json_edge(u: Node, constants: tuple[Node, Node], number: dict[int, int],
-               lines: list[str]) -> int | str:
-    """The reference to ``u`` in :func:`bdd_json`'s text, writing its nodes first if new.
+               lines: list[str]) -> str:
+    """The reference to ``u`` in :func:`bdd_json`'s text (``"T"``, ``"F"`` or a node's
+    number, negative where the edge complements), writing its nodes first if new.
 
     A function of the module, not a closure calling itself: such a closure is a reference
     cycle, freed only by the collector, which may free the manager before the nodes it holds.
     """
     if u == constants[0]:
-        return "T"
+        return '"T"'
     if u == constants[1]:
-        return "F"
+        return '"F"'
     negated = u.negated
     k = int(~u if negated else u)
     n = number.get(k)
@@ -246,5 +276,5 @@ def _json_edge(u: Node, constants: tuple[Node, Node], number: dict[int, int],
         low = _json_edge(u.low, constants, number, lines)
         high = _json_edge(u.high, constants, number, lines)
         n = number[k] = len(number) + 2
-        lines.append(f'"{n}": {json.dumps([u.level, low, high])}')
-    return -n if negated else n
+        lines.append(f'"{n}": [{u.level}, {low}, {high}]')
+    return f"-{n}" if negated else str(n)
