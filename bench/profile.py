@@ -40,6 +40,8 @@ PHASES = (
     ("extract: strategy relation", ("StrategyRelation", "for_states", "strategy_relation",
                                     "disjunction")),
     ("extract: reached states", ("chosen_transitions",)),
+    ("extract: groups written back", ("expand_symbolic", "expand_strategy",
+                                      "expand_counterstrategy")),
     ("extract: other", ("extract_table", "extract", "walk")),
     ("build", ("build_game",)),
     ("solve", ("_Fixpoint", "initial_condition_holds", "solve")),

@@ -270,6 +270,9 @@ def test_the_profile_tables_classify_each_sample() -> None:
                 "bdd_json (mtdra/gr1/symbolic_strategy.py:220);_json_edge (mtdra/gr1/symbolic_"
                 "strategy.py:245) 1")
     assert "| write the file | 100.0% |" in tables(parse_raw([symbolic]))
+    groups = ("main (mtdra/cli.py:73);dump_symbolic (mtdra/gr1/symbolic_strategy.py:170);"
+              "expand_symbolic (mtdra/gr1/exclusive.py:560);let (dd/cudd.pyx:1203) 1")
+    assert "| extract: groups written back | 100.0% |" in tables(parse_raw([groups]))
 
 
 def test_sources_are_byte_compiled_before_the_runs(tmp_path: Path) -> None:
