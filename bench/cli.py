@@ -65,21 +65,22 @@ def _sizes(text: str) -> list[int]:
     return sizes
 
 
-def _tools(text: str) -> list[str]:
+def _names(text: str, known: Sequence[str], what: str) -> list[str]:
+    """The comma-separated names of ``text``, each once, in their order; all in ``known``."""
     names = [part.strip() for part in text.split(",") if part.strip()]
-    unknown = [n for n in names if n not in TOOL_NAMES]
+    unknown = [n for n in names if n not in known]
     if unknown or not names:
         raise argparse.ArgumentTypeError(
-            f"unknown tool {', '.join(unknown) or '(none)'}; choose from {','.join(TOOL_NAMES)}")
+            f"unknown {what} {', '.join(unknown) or '(none)'}; choose from {','.join(known)}")
     return list(dict.fromkeys(names))
 
 
+def _tools(text: str) -> list[str]:
+    return _names(text, TOOL_NAMES, "tool")
+
+
 def _phases(text: str) -> tuple[str, ...]:
-    names = [part.strip() for part in text.split(",") if part.strip()]
-    unknown = [n for n in names if n not in PHASES]
-    if unknown or not names:
-        raise argparse.ArgumentTypeError(
-            f"unknown phase {', '.join(unknown) or '(none)'}; choose from {','.join(PHASES)}")
+    names = _names(text, PHASES, "phase")
     return tuple(p for p in PHASES if p in names)
 
 
@@ -247,8 +248,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         command=_command_line(args_list),
         date=datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC"),
         machine=platform.machine(),
-        python=(platform.python_version() if python is None
-                else installed_versions(python, "python")[0]),
+        python=installed_versions(python, "python")[0],
         cpus=os.cpu_count() or 0,
         tools=[t.describe() for t in tools],
         notes=notes + _standing_notes(tools, args.repeat, args.phases),

@@ -77,13 +77,7 @@ def python_command(python: str | None) -> list[str]:
 
 def installed_versions(python: str | None, *names: str) -> list[str]:
     """The versions of the named distributions (``python``: the interpreter's own), as
-    ``python`` (None: this interpreter) has them installed."""
-    if python is None:
-        import platform
-        from importlib.metadata import version
-
-        return [platform.python_version() if name == "python" else version(name)
-                for name in names]
+    ``python`` (None: this interpreter) has them installed, asked in a process of its own."""
     code = ("import platform, sys; from importlib.metadata import version; "
             "print(' '.join(platform.python_version() if n == 'python' else version(n) "
             "for n in sys.argv[1:]))")

@@ -9,7 +9,9 @@ damaged or made for something else only costs making its content again.
 from __future__ import annotations
 
 import contextlib
+import marshal
 import os
+from typing import Any
 
 
 def path() -> str | None:
@@ -24,6 +26,26 @@ def path() -> str | None:
     except OSError:
         return None
     return folder
+
+
+def load(file: str, key: object) -> object:
+    """What :func:`save` stored in ``file`` with ``key``; None when the file is missing,
+    damaged, or holds another key."""
+    try:
+        with open(file, "rb") as stored:
+            # Read whole: ``marshal.load`` on a file reads it object by object.
+            content = marshal.loads(stored.read())
+    except (OSError, ValueError, EOFError, TypeError):
+        return None
+    if isinstance(content, tuple) and len(content) == 2 and content[0] == key:
+        return content[1]
+    return None
+
+
+def save(file: str, key: Any, value: Any) -> None:
+    """Store ``value`` (anything ``marshal`` writes) with ``key`` in ``file``
+    (:func:`store`)."""
+    store(file, marshal.dumps((key, value)))
 
 
 def store(file: str, data: bytes) -> None:

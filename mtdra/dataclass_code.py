@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import atexit
 import builtins
-import marshal
 import os
 import sys
 import types
@@ -90,19 +89,10 @@ class CodeCache:
         codes = self.codes
         if len(codes) > MAX_ENTRIES:
             codes = {text: code for text, code in codes.items() if text in self.used}
-        cache_folder.store(self.path, marshal.dumps((key(), codes)))
+        cache_folder.save(self.path, key(), codes)
         self.compiled = 0
 
 
 def _read(path: str) -> dict[str, types.CodeType]:
-    try:
-        with open(path, "rb") as stored:
-            # Read whole: ``marshal.load`` on a file reads it object by object.
-            content = marshal.loads(stored.read())
-    except (OSError, ValueError, EOFError, TypeError):
-        return {}
-    if not (isinstance(content, tuple) and len(content) == 2 and content[0] == key()
-            and isinstance(content[1], dict)):
-        return {}
-    codes: dict[str, types.CodeType] = content[1]
-    return codes
+    codes = cache_folder.load(path, key())
+    return codes if isinstance(codes, dict) else {}

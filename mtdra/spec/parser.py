@@ -13,7 +13,6 @@ neither lark nor its grammar compiler.
 from __future__ import annotations
 
 import io
-import marshal
 import os
 import sys
 import types
@@ -74,19 +73,13 @@ def load_runtime(text: str, cache_path: str | None) -> types.ModuleType:
     check that no two terminals' patterns overlap (``strict``)."""
     key = cache_key(text)
     if cache_path is not None:
-        try:
-            with open(cache_path, "rb") as file:
-                # Read whole: ``marshal.load`` on a file reads it object by object.
-                stored = marshal.loads(file.read())
-        except (OSError, ValueError, EOFError, TypeError):
-            stored = None
-        if isinstance(stored, tuple) and len(stored) == 2 and stored[0] == key \
-                and isinstance(stored[1], types.CodeType):
-            return _run(stored[1])
+        stored = cache_folder.load(cache_path, key)
+        if isinstance(stored, types.CodeType):
+            return _run(stored)
     code = compile(_standalone_source(text), "<lark standalone parser>", "exec")
     module = _run(code)  # stored only once it has run
     if cache_path is not None:
-        cache_folder.store(cache_path, marshal.dumps((key, code)))
+        cache_folder.save(cache_path, key, code)
     return module
 
 
