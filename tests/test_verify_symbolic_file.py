@@ -127,6 +127,27 @@ def test_bdd_json_is_dds_dump_renumbered_and_loads_back(backend: str, tmp_path: 
     assert (loaded["true"], loaded["false"]) == (again.true, again.false)
 
 
+def test_bdd_json_walks_bdds_deeper_than_pythons_recursion_limit(tmp_path: Path) -> None:
+    import sys
+
+    from dd import cudd
+
+    depth = sys.getrecursionlimit() + 500
+    bdd = cudd.BDD()
+    names = [f"x{k}" for k in range(depth)]
+    bdd.declare(*names)
+    chain = bdd.true
+    for name in reversed(names):
+        chain = ~bdd.var(name) | ~chain  # alternating signs, one node per level
+    text = bdd_json(bdd, {"chain": chain})
+    assert text.count("\n") == depth + 4  # "{", the levels, the roots, the nodes, "}"
+    copy = tmp_path / "chain.json"
+    copy.write_text(text, encoding="utf-8")
+    again = cudd.BDD()
+    again.declare(*names)
+    assert again.load(str(copy))["chain"] == bdd.copy(chain, again)
+
+
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(spec=gr1_specs(), backend=st.sampled_from(["cudd", "autoref"]))
 def test_bdd_json_of_random_strategies_is_dds_dump_renumbered(spec: GR1Spec,

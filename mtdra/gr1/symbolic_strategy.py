@@ -15,6 +15,7 @@ variable encoding.
 from __future__ import annotations
 
 import json
+import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -247,7 +248,15 @@ def bdd_json(manager: Manager, roots: Mapping[str, Node],
             raise ValueError(f"the roots depend on unlisted variables: {sorted(outside)}")
     levels = dict(sorted((v, manager.level_of_var(v)) for v in names))
     lines = [f'"level_of_var": {json.dumps(levels)}', ""]
-    named = {name: _json_edge(u, constants, number, lines) for name, u in roots.items()}
+    # The walk recurses once per level: room for as many levels as the manager has, beyond
+    # Python's usual limit of about a thousand frames (a one-hot spec of a large grid has more
+    # variables than that; Python 3.11 keeps such frames off the C stack).
+    limit = sys.getrecursionlimit()
+    sys.setrecursionlimit(limit + len(manager.vars))
+    try:
+        named = {name: _json_edge(u, constants, number, lines) for name, u in roots.items()}
+    finally:
+        sys.setrecursionlimit(limit)
     written = {name: _ROOT.get(ref) or int(ref) for name, ref in named.items()}
     lines[1] = f'"roots": {json.dumps(written)}'
     return "{\n" + ",\n".join(lines) + "\n}\n"
