@@ -1,37 +1,59 @@
 # make demo: set up and run the paper's example end to end into out/
 # make test: set up and run the whole test suite (what CI runs)
+# make lock: refresh requirements.lock, the exact versions both install
 # make bench: measure mtdra against omega and Slugs (set SLUGS to the slugs executable) into
 #   out/bench; pass options with BENCH_ARGS, e.g. make bench BENCH_ARGS="--sizes 16,32"
 PYTHON ?= python3
 VENV ?= .venv
 BIN = $(VENV)/bin
 BENCH_ARGS ?=
-STAMP = $(VENV)/.installed
+LOCK = requirements.lock
+# Every install takes its versions from the lock: the demo's only what it needs, the tests'
+# their tools as well.
+PIP_INSTALL = $(BIN)/python -m pip install --quiet --disable-pip-version-check -c $(LOCK)
+DEMO_STAMP = $(VENV)/.installed-demo
+TEST_STAMP = $(VENV)/.installed-test
 
-.PHONY: demo test lint typecheck unit bench clean
+.PHONY: demo test lint typecheck unit bench lock clean
 
-$(STAMP): pyproject.toml
+$(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -e '.[test]'
-	touch $(STAMP)
 
-demo: $(STAMP)
+$(DEMO_STAMP): pyproject.toml $(LOCK) | $(BIN)/python
+	$(PIP_INSTALL) -e .
+	touch $@
+
+$(TEST_STAMP): pyproject.toml $(LOCK) | $(BIN)/python
+	$(PIP_INSTALL) -e '.[test]'
+	touch $@ $(DEMO_STAMP)
+
+demo: $(DEMO_STAMP)
 	$(BIN)/mtdra demo --out out
 
-lint: $(STAMP)
-	$(BIN)/ruff check mtdra verify exporters tests grammar bench
+lint: $(TEST_STAMP)
+	$(BIN)/ruff check mtdra verify exporters tests grammar examples bench tools
 
-typecheck: $(STAMP)
-	$(BIN)/mypy
+typecheck: $(TEST_STAMP)
+	$(BIN)/python tools/typecheck.py
 
-unit: $(STAMP)
+unit: $(TEST_STAMP)
 	$(BIN)/pytest -q
 
 test: lint typecheck unit
 
-bench: $(STAMP)
+bench: $(TEST_STAMP)
 	$(BIN)/python -m bench $(BENCH_ARGS)
 
+# Resolves the newest releases allowed by pyproject.toml for every platform, with uv (installed
+# into the venv from the lock's own pin); review the diff and run `make test` before committing.
+lock: $(TEST_STAMP)
+	$(PIP_INSTALL) -e '.[lock]'
+	{ echo '# The exact version of every runtime, test, benchmark and lock dependency, on every'; \
+	  echo '# platform, written by make lock. make demo, make test and CI install with it as pip'; \
+	  echo '# constraints (-c): each installs only what it needs, at these versions.'; \
+	  $(BIN)/uv pip compile pyproject.toml --extra test --extra bench --extra lock \
+	    --universal --python-version 3.11 --no-header --upgrade; } > $(LOCK).new
+	mv $(LOCK).new $(LOCK)
+
 clean:
-	rm -rf $(VENV) out .pytest_cache .mypy_cache .ruff_cache
+	rm -rf $(VENV) out build .pytest_cache .mypy_cache .ruff_cache

@@ -33,7 +33,7 @@ from pathlib import Path
 
 PHASES = (
     # (name, a function on the stack that marks it), the first found from the top wins.
-    ("write the file", ("json_chunks", "item_blocks", "write_chunks_atomic", "bdd_json")),
+    ("write the file", ("json_chunks", "item_blocks", "write_chunks", "bdd_json")),
     ("extract: number the states", ("_number",)),
     ("extract: enumerate transitions", ("_assignments", "_arrays")),
     ("extract: smallest answers", ("smallest_answers",)),

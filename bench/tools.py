@@ -112,10 +112,9 @@ strategy."""
 
 
 def warm_up(folder: Path, python: str | None = None) -> None:
-    """Run ``mtdra synth -o`` once, unmeasured, so that mtdra's cache folder
-    (``mtdra.cache_folder``) holds what later runs read from it: lark's parser of the grammar
-    and the code that ``dataclasses`` compiles. Where they are not there yet, as on a fresh
-    machine, the first measured run would make them: the parser alone takes half a second."""
+    """Run ``mtdra synth -o`` once, unmeasured, so that the first measured run does not pay
+    for what only a first run does: reading the installed files from disk into the system's
+    cache, and Python's byte-compiling of any module not compiled yet."""
     spec = folder / "warm-up.gr1"
     spec.write_text(WARM_UP_SPEC, encoding="utf-8")
     subprocess.run([*python_command(python), "-m", "mtdra.cli", "synth", str(spec),

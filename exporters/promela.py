@@ -22,7 +22,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 
-from exporters.common import ExportError, is_int_term, push_next
+from mtdra.exporters.common import ExportError, is_int_term, push_next
 from mtdra.spec.ast import (
     Arith,
     Binary,
@@ -37,7 +37,7 @@ from mtdra.spec.ast import (
     Not,
 )
 from mtdra.spec.gr1spec import GR1Spec, InitMode, Variable
-from verify.strategy_file import StrategyFile
+from mtdra.verify.strategy_file import StrategyFile
 
 CMPOP_SYMBOLS = {CmpOp.EQ: "==", CmpOp.NE: "!=", CmpOp.LT: "<", CmpOp.LE: "<=", CmpOp.GT: ">",
                  CmpOp.GE: ">="}

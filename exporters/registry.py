@@ -5,12 +5,12 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from mtdra.spec.gr1spec import GR1Spec
-from verify.strategy_file import StrategyFile
+from mtdra.verify.strategy_file import StrategyFile
 
 
 def spec_exporters() -> dict[str, Callable[[GR1Spec], str]]:
     """Exporters of a specification, by format name."""
-    from exporters import slugsin, smv, structuredslugs, tlsf
+    from mtdra.exporters import slugsin, smv, structuredslugs, tlsf
 
     return {"structuredslugs": structuredslugs.export_spec, "slugsin": slugsin.export_spec,
             "smv": smv.export_spec, "tlsf": tlsf.export_spec}
@@ -18,14 +18,14 @@ def spec_exporters() -> dict[str, Callable[[GR1Spec], str]]:
 
 def strategy_exporters() -> dict[str, Callable[[GR1Spec, StrategyFile], str]]:
     """Exporters of the closed loop of a strategy (its spec and its JSON object)."""
-    from exporters import promela, smv_loop
+    from mtdra.exporters import promela, smv_loop
 
     return {"smv": smv_loop.export_closed_loop, "promela": promela.export_closed_loop}
 
 
 def importers() -> dict[str, Callable[[str, str], str]]:
     """Readers of other formats into our DSL text, by file suffix."""
-    from exporters.slugs_import import read_slugsin, read_structuredslugs
+    from mtdra.exporters.slugs_import import read_slugsin, read_structuredslugs
 
     return {".structuredslugs": read_structuredslugs, ".slugsin": read_slugsin}
 

@@ -8,7 +8,7 @@ per line; ``*_TRANS`` lines become ``G φ``, ``*_LIVENESS`` lines ``G F φ``.
 
 In ``slugsin``, bits named ``x@0.lo.hi``, ``x@1``, ... are read back as one integer ``x`` with
 domain ``lo..hi``, and a bit is written as a condition on ``x`` (a ``define``); each memory buffer
-slot becomes a ``define``. Names go through :func:`exporters.slugs_names.from_slugs`.
+slot becomes a ``define``. Names go through :func:`mtdra.exporters.slugs_names.from_slugs`.
 
 Every problem is a ``SlugsImportError`` (a ``SpecError``) at ``file:line:col``. The result is
 DSL text that our checker accepts (it is checked before it is returned).
@@ -17,11 +17,12 @@ DSL text that our checker accepts (it is checked before it is returned).
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from exporters.slugs_names import from_slugs, parse_bit
 from mtdra.errors import Span, SpecError
+from mtdra.exporters.slugs_names import from_slugs, parse_bit
 from mtdra.spec import ast, parse_spec, print_expr
 
 SECTIONS = ("INPUT", "OUTPUT", "ENV_INIT", "SYS_INIT", "ENV_TRANS", "SYS_TRANS",
@@ -113,6 +114,7 @@ class _Reader:
     def _declarations(self) -> list[str]:
         groups: dict[tuple[str, ast.Owner, str], list[tuple[int, ...]]] = {}
         firsts: list[tuple[str, ast.Owner, str]] = []
+        bases: set[str] = set()
         for slugs_name in self.order:
             var = self.vars[slugs_name]
             base, _, rest = var.name.partition("[")
@@ -120,9 +122,10 @@ class _Reader:
             kind = "bool" if var.is_bool else f"{var.lo}..{var.hi}"
             key = (base, var.owner, kind)
             if key not in groups:
-                if any(k[0] == base for k in groups):
+                if base in bases:
                     raise SlugsImportError(f"array {base!r} mixes owners or types",
                                            filename=self.filename)
+                bases.add(base)
                 groups[key] = []
                 firsts.append(key)
             groups[key].append(indices)
@@ -372,6 +375,25 @@ class _Infix:
 
 def read_structuredslugs(text: str, filename: str = "<input>") -> str:
     """Our DSL text for a ``.structuredslugs`` file; raises ``SlugsImportError``."""
+    return _bounded(_read_structuredslugs, text, filename)
+
+
+def read_slugsin(text: str, filename: str = "<input>") -> str:
+    """Our DSL text for a ``.slugsin`` file; raises ``SlugsImportError``."""
+    return _bounded(_read_slugsin, text, filename)
+
+
+def _bounded(read: Callable[[str, str], str], text: str, filename: str) -> str:
+    """``read(text, filename)``, with a formula nested beyond what the recursive readers and
+    the checker can follow reported as a ``SlugsImportError``."""
+    try:
+        return read(text, filename)
+    except RecursionError:
+        raise SlugsImportError("a formula is nested too deeply to import (beyond Python's "
+                               "recursion limit)", filename=filename) from None
+
+
+def _read_structuredslugs(text: str, filename: str) -> str:
     reader = _Reader(text, filename)
     reader.split_sections()
     for section, owner in (("INPUT", ast.Owner.ENV), ("OUTPUT", ast.Owner.SYS)):
@@ -501,8 +523,7 @@ class _Prefix:
         return ast.Next(result) if primed else result
 
 
-def read_slugsin(text: str, filename: str = "<input>") -> str:
-    """Our DSL text for a ``.slugsin`` file; raises ``SlugsImportError``."""
+def _read_slugsin(text: str, filename: str) -> str:
     reader = _Reader(text, filename)
     reader.split_sections()
     bits: dict[str, tuple[_Var, int]] = {}

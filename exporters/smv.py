@@ -6,14 +6,14 @@ constraint, and states the GR(1) implication as one ``LTLSPEC``:
 history variables ``prev_x`` hold the previous values and a transition predicate is read at
 the state it enters (:func:`history`, :func:`render`). It is an export of the formula, not
 of the game: model checking it asks whether *every* behaviour satisfies the implication
-(the closed loop of a strategy is :mod:`exporters.smv_loop`). Only NuSMV 2.5 syntax is
+(the closed loop of a strategy is :mod:`mtdra.exporters.smv_loop`). Only NuSMV 2.5 syntax is
 used (no nuXmv features).
 Names ``a[2][3]`` are written ``a__2__3`` (:func:`smv_name`).
 """
 
 from __future__ import annotations
 
-from exporters.common import BINOP_SYMBOLS, CMPOP_SYMBOLS, ExportError, is_int_term, push_next
+from mtdra.exporters.common import BINOP_SYMBOLS, CMPOP_SYMBOLS, ExportError, is_int_term, push_next
 from mtdra.spec.ast import (
     Arith,
     Binary,

@@ -9,7 +9,7 @@ match the environment's (next) values, else ``-1``.
 Two LTLSPECs, both must be true:
 
 1. *complete*: ``(θe -> ok) & G (ok -> X (ρe -> ok))`` (ρe read at the state it enters,
-   see :func:`exporters.smv.history`) — every legal environment move has a
+   see :func:`mtdra.exporters.smv.history`) — every legal environment move has a
    transition (for the ``exists-*`` init modes, ``INIT ok`` picks the strategy's initial
    states and the first conjunct is dropped);
 2. *correct*: ``θe -> (θs & G (H ρe -> ρs) & ((G ρe & G F Je…) -> G F Js…))`` with the past
@@ -23,9 +23,9 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 
-from exporters.smv import conjunction, declaration, history, smv_name
+from mtdra.exporters.smv import conjunction, declaration, history, smv_name
 from mtdra.spec.gr1spec import GR1Spec, InitMode, Variable
-from verify.strategy_file import StrategyFile
+from mtdra.verify.strategy_file import StrategyFile
 
 Value = bool | int
 

@@ -10,12 +10,12 @@ Slugs' compiler has no subtraction and no negative numerals, so every comparison
 brought to the form ``Σ plus + k1 op Σ minus + k2`` with nonnegative ``k1, k2`` (the same
 comparison over unbounded integers, which is also how Slugs computes: its adders widen).
 Negative domain bounds cannot be written and raise ``ExportError``.
-Formulas are fully parenthesized; names are mangled by :mod:`exporters.slugs_names`.
+Formulas are fully parenthesized; names are mangled by :mod:`mtdra.exporters.slugs_names`.
 """
 
 from __future__ import annotations
 
-from exporters.common import (
+from mtdra.exporters.common import (
     BINOP_SYMBOLS,
     CMPOP_SYMBOLS,
     ExportError,
@@ -24,7 +24,7 @@ from exporters.common import (
     push_next,
     subtract,
 )
-from exporters.slugs_names import to_slugs
+from mtdra.exporters.slugs_names import to_slugs
 from mtdra.spec.ast import (
     Arith,
     Binary,

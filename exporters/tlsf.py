@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import itertools
 
-from exporters.common import ExportError, is_int_term, linear_form, push_next, subtract
+from mtdra.exporters.common import ExportError, is_int_term, linear_form, push_next, subtract
 from mtdra.spec.ast import (
     Arith,
     Binary,

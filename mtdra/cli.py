@@ -1,8 +1,9 @@
 """The ``mtdra`` command line.
 
 Exit codes, for every subcommand: 0 success, 1 a negative answer (unrealizable, verification
-failed), 2 bad input or usage. User errors are printed as ``file:line:col: error: ...`` without
-a traceback.
+failed), 2 bad input, usage or I/O, 3 an internal error or an exhausted resource (the table is
+in ``mtdra.process``). User errors are printed as ``file:line:col: error: ...`` without a
+traceback.
 """
 
 from __future__ import annotations
@@ -13,11 +14,8 @@ from collections.abc import Callable, Sequence
 from importlib import import_module
 from typing import NoReturn
 
-from mtdra.process import run_program
-
-EXIT_OK = 0
-EXIT_NEGATIVE = 1
-EXIT_USAGE = 2
+from mtdra.errors import MtdraError
+from mtdra.process import EXIT_BAD_INPUT, VersionAction, add_debug_option, run_program
 
 # Each command's module has ``register(subparsers) -> None``, which adds the subcommand and sets
 # ``func`` (``args -> int``) as the parser default.
@@ -32,7 +30,7 @@ COMMANDS = {
     "reproduce": "mtdra.commands.reproduce",
     "simulate": "mtdra.commands.simulate",
     "synth": "mtdra.commands.synth",
-    "verify": "verify.command",
+    "verify": "mtdra.verify.command",
 }
 
 
@@ -40,7 +38,7 @@ class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> None:  # type: ignore[override]
         self.print_usage(sys.stderr)
         sys.stderr.write(f"{self.prog}: error: {message}\n")
-        raise SystemExit(EXIT_USAGE)
+        raise SystemExit(EXIT_BAD_INPUT)
 
 
 def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
@@ -48,6 +46,8 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
     imports its module, and some import numpy, yaml or matplotlib, about 0.1 s each, which
     ``mtdra synth SPEC`` does not need."""
     parser = _Parser(prog="mtdra", description=__doc__.splitlines()[0] if __doc__ else None)
+    parser.add_argument("--version", action=VersionAction)
+    add_debug_option(parser)
     subparsers = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     names = [argv[0]] if argv and argv[0] in COMMANDS else list(COMMANDS)
     for name in names:
@@ -56,18 +56,13 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
 
 
 def run(func: Callable[[argparse.Namespace], int], args: argparse.Namespace) -> int:
-    """Run one subcommand, turning user errors into a message and exit code 2."""
-    # Imported here, after ``run_program`` has set up the dataclasses' code cache
-    # (``mtdra.dataclass_code``): the module makes one.
-    from mtdra.errors import MtdraError
-
+    """Run one subcommand, turning user errors into their message and exit code 2; every other
+    exception propagates (to ``mtdra.process`` in the program)."""
     try:
         return func(args)
     except MtdraError as error:
         sys.stderr.write(f"{error}\n")
-        return EXIT_USAGE
-    except BrokenPipeError:
-        return EXIT_OK
+        return EXIT_BAD_INPUT
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -79,9 +74,9 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def console() -> NoReturn:
-    """The ``mtdra`` program: ``main`` on the command line's arguments, started and ended as
+    """The ``mtdra`` program: ``main`` on the command line's arguments, ended as
     ``mtdra.process`` describes."""
-    run_program(main)
+    run_program("mtdra", main)
 
 
 if __name__ == "__main__":

@@ -75,6 +75,11 @@ class InputError(MtdraError, ValueError):
     """Bad input other than a specification: a JSON or YAML file, a command-line value."""
 
 
+CONTEXT_WIDTH = 100
+"""Characters of the offending line shown around the error; a longer line is cut to a window
+of this width, marked with ``...``."""
+
+
 def _caret_context(source: str | None, span: Span) -> str:
     if source is None:
         return ""
@@ -83,6 +88,15 @@ def _caret_context(source: str | None, span: Span) -> str:
         return ""
     text = text_lines[span.line - 1].replace("\t", " ")
     start = max(span.col - 1, 0)
+    if len(text) > CONTEXT_WIDTH:
+        left = max(0, min(start - CONTEXT_WIDTH // 2, len(text) - CONTEXT_WIDTH))
+        window = text[left:left + CONTEXT_WIDTH]
+        prefix = "..." if left > 0 else ""
+        suffix = "..." if left + CONTEXT_WIDTH < len(text) else ""
+        text = prefix + window + suffix
+        start = start - left + len(prefix)
+        span = Span(span.line, start + 1, span.end_line,
+                    min(span.end_col - left + len(prefix), len(prefix) + len(window) + 1))
     if span.end_line == span.line and span.end_col > span.col:
         width = span.end_col - span.col
     else:

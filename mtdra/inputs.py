@@ -4,15 +4,21 @@ turned into a spec on the fly with the integer encoding."""
 from __future__ import annotations
 
 import os
-from typing import TYPE_CHECKING
+from importlib.util import find_spec
+from pathlib import Path
 
-from mtdra.process import input_read
 from mtdra.spec import GR1Spec, Semantics, parse_spec, read_source
 
-if TYPE_CHECKING:
-    from pathlib import Path
-
 SCENARIO_SUFFIXES = (".yaml", ".yml")
+
+
+def example_path(name: str) -> Path:
+    """The path of a file shipped in ``mtdra.examples`` (the repository's ``examples/``), in a
+    source checkout and in an installed package alike."""
+    examples = find_spec("mtdra.examples")
+    if examples is None or examples.origin is None:
+        raise FileNotFoundError("the package mtdra.examples is not installed")
+    return Path(examples.origin).parent / name
 
 
 def is_scenario(path: str | Path) -> bool:
@@ -30,13 +36,10 @@ def spec_text(path: str | Path) -> str:
 
 
 def load_spec_or_scenario(path: str | Path) -> GR1Spec:
-    """The checked spec of ``path``. For the programs this is the end of starting up
-    (``mtdra.process.input_read``)."""
+    """The checked spec of ``path``."""
     name = str(path)
     label = f"<generated from {name}>" if is_scenario(path) else name
-    spec = parse_spec(spec_text(path), label)
-    input_read()
-    return spec
+    return parse_spec(spec_text(path), label)
 
 
 def default_semantics(path: str | Path) -> Semantics:

@@ -1,109 +1,208 @@
-"""How mtdra's command-line programs start and end.
+"""The one boundary between mtdra's programs (``mtdra``, ``mtdra-verify``) and the shell.
 
-A short run is mostly fixed cost: of the 0.14 s a 16 x 16 verdict took, the solve was 0.025 s.
-Three parts of that fixed cost are the interpreter's own housekeeping, which a program that
-runs once and exits does not need, or need not do again in every run:
+A program's exit code is its answer, so the code is 0 or 1 only when the answer was computed
+and everything asked for was written, standard output included:
 
-* **The cyclic garbage collector while starting up.** Importing modules, making classes and
-  parsing the input make tens of thousands of objects, which all live until the end. The
-  collector runs every 700 new objects and, from time to time, walks everything made so far,
-  looking for garbage that is not there. :func:`run_program` lets it run a hundred times less
-  often until the program has read its input (:func:`input_read`). Then what exists is frozen
-  (``gc.freeze``: left out of every later collection) and the usual thresholds come back.
-  Garbage in reference cycles that exists at that point stays: on ``mtdra synth``, 57 objects
-  that argparse leaves (help formatters and their sections). Collecting once before freezing
-  would free them, at the price of most of the gain. ``mtdra synth`` imports dd before it
-  reads its input, for the same reason (``mtdra.symbolic.load_dd``).
-* **Compiling the methods of dataclasses.** ``dataclasses`` compiles them from text whenever a
-  module that defines one is imported; :func:`run_program` keeps the compiled code in the
-  cache folder (``mtdra.dataclass_code``).
-* **Taking the interpreter apart at exit.** Python frees every module and object one by one and
-  collects once more before it exits; the system gets the memory back with the process anyway.
-  :func:`run_program` runs the exit handlers (``atexit``: the removal of temporary folders,
-  logging's last flush), flushes standard output and error, and ends the process
-  (``os._exit``). Every file mtdra writes is closed before that (written aside and renamed, in
-  ``with`` blocks).
+====  =========================================================================================
+0     success (realizable, verified, the command did its work)
+1     a negative answer (unrealizable, violated, refused)
+2     bad input, usage, or an I/O error on a path or stream the user gave (a closed standard
+      output included: output that could not be written is never success)
+3     an internal error, or a resource exhausted (``--time-limit``, ``--memory-limit``,
+      out of memory)
+130   interrupted (SIGINT); 143 terminated (SIGTERM)
+====  =========================================================================================
 
-Measured on the 16 x 16 verdict (``mtdra synth grid16.gr1``), 50 fresh runs of each,
-interleaved, medians: 155 ms with neither, 135 ms with the collector's change alone, 129 ms
-with the quick exit alone, 128 ms with both; the code before this module, 152 ms. (The host
-was busy; an earlier run of the code before and after gave 144 and 117 ms.)
+Each failure prints one line on standard error, ``PROG: error: ...`` (or the located
+``file:line:col: error: ...`` of a spec, with its source line); the traceback of an internal
+error only with ``--debug`` (or ``MTDRA_DEBUG=1``). SIGTERM is turned into an exception, as
+SIGINT is, so that files being written are removed (``mtdra.output``).
 
-Only the programs' entry points use this; ``main(argv)``, which the tests call in their own
-process, does none of it, and :func:`input_read` does nothing there.
+``main(argv)`` of each program, which the tests call in their own process, is not wrapped:
+errors propagate there as exceptions.
 """
 
 from __future__ import annotations
 
-import atexit
-import contextlib
-import gc
+import argparse
 import os
+import signal
 import sys
+import traceback
 from collections.abc import Callable
-from typing import NoReturn
+from types import FrameType
+from typing import IO, Any, NoReturn
 
-from mtdra.dataclass_code import CodeCache
+from mtdra.errors import MtdraError
+from mtdra.resources import ResourceExhausted, exhausted_in_bdd_library
 
-STARTUP_THRESHOLD = 70_000
-"""New objects between two runs of the collector's youngest generation while starting up
-(Python's default: 700)."""
+EXIT_OK = 0
+EXIT_NEGATIVE = 1
+EXIT_BAD_INPUT = 2
+EXIT_INTERNAL = 3
+EXIT_INTERRUPTED = 128 + signal.SIGINT
+EXIT_TERMINATED = 128 + signal.SIGTERM
 
-_usual_thresholds: tuple[int, ...] | None = None
+
+class Terminated(BaseException):
+    """Raised in the main thread when the process receives SIGTERM."""
 
 
-def run_program(main: Callable[[], int]) -> NoReturn:
-    """Run a program's ``main`` (which returns its exit code) and end the process with that
-    code, without the interpreter's teardown. ``SystemExit`` (argparse's ``--help`` and usage
-    errors) gives its code as usual. Any other exception propagates: Python prints the
-    traceback and exits the usual way."""
-    global _usual_thresholds
-    _usual_thresholds = gc.get_threshold()
-    gc.set_threshold(STARTUP_THRESHOLD, *_usual_thresholds[1:])
-    CodeCache.in_cache_folder().install()
+class StreamError(Exception):
+    """Standard output or error could not be written (exit 2, as for any path the user gave)."""
+
+
+class _Guarded:
+    """A standard stream whose write errors (a closed pipe, a full disk) become
+    :class:`StreamError`, so that they are told apart from every other ``OSError``."""
+
+    def __init__(self, stream: IO[str], name: str) -> None:
+        self._stream = stream
+        self._name = name
+        self.failed = False
+
+    def write(self, text: str) -> int:
+        try:
+            return self._stream.write(text)
+        except OSError as error:
+            raise self._failure(error) from None
+
+    def flush(self) -> None:
+        try:
+            self._stream.flush()
+        except OSError as error:
+            raise self._failure(error) from None
+
+    def _failure(self, error: OSError) -> StreamError:
+        self.failed = True
+        return StreamError(f"cannot write {self._name}: {error.strerror or error}")
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._stream, name)
+
+
+class VersionAction(argparse.Action):
+    """``--version``: print ``PROG VERSION`` and exit 0. The version is looked up only when
+    asked (``importlib.metadata`` costs an import on every run otherwise)."""
+
+    def __init__(self, option_strings: list[str], dest: str = argparse.SUPPRESS,
+                 default: str = argparse.SUPPRESS, help: str | None = None) -> None:
+        super().__init__(option_strings, dest, nargs=0, default=default,
+                         help=help or "print the version and exit")
+
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
+                 values: object, option_string: str | None = None) -> None:
+        import mtdra
+
+        sys.stdout.write(f"{parser.prog} {mtdra.__version__}\n")
+        parser.exit()
+
+
+def add_debug_option(parser: argparse.ArgumentParser) -> None:
+    """``--debug``, read by :func:`run_program` before the arguments are parsed."""
+    parser.add_argument("--debug", action="store_true",
+                        help="print the traceback of an internal error")
+
+
+def run_program(prog: str, main: Callable[[], int]) -> NoReturn:
+    """Run a program's ``main`` (which returns its exit code) and exit with the code the table
+    in the module docstring gives."""
+    debug = "--debug" in sys.argv[1:] or os.environ.get("MTDRA_DEBUG") == "1"
+    signal.signal(signal.SIGTERM, _terminate)
+    out = _Guarded(sys.stdout, "standard output")
+    err = _Guarded(sys.stderr, "standard error")
+    sys.stdout, sys.stderr = out, err
     try:
-        code = main()
-    except SystemExit as stop:
-        code = _exit_code(stop.code)
-    _end(code)
+        code = _run(prog, main, debug)
+        try:
+            out.flush()
+        except StreamError as error:
+            code = _report(err, f"{prog}: error: {error}", EXIT_BAD_INPUT)
+    finally:
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    _settle(out, err)
+    sys.exit(code)
 
 
-def input_read() -> None:
-    """Say that the program has read its input: everything made so far is frozen and the
-    collector's thresholds are the usual ones again. Does nothing outside :func:`run_program`,
-    and after its first call."""
-    global _usual_thresholds
-    if _usual_thresholds is None:
-        return
-    gc.freeze()
-    gc.set_threshold(*_usual_thresholds)
-    _usual_thresholds = None
+def _run(prog: str, main: Callable[[], int], debug: bool) -> int:
+    err = sys.stderr
+    try:
+        return main()
+    except SystemExit as stop:  # argparse: --help, --version, usage errors
+        return _exit_code(stop.code)
+    except StreamError as error:
+        return _report(err, f"{prog}: error: {error}", EXIT_BAD_INPUT)
+    except MtdraError as error:
+        return _report(err, str(error), EXIT_BAD_INPUT)
+    except ResourceExhausted as error:
+        return _report(err, f"{prog}: error: {error}", EXIT_INTERNAL)
+    except MemoryError:
+        return _report(err, f"{prog}: error: out of memory", EXIT_INTERNAL)
+    except KeyboardInterrupt:
+        return _report(err, f"{prog}: interrupted", EXIT_INTERRUPTED)
+    except Terminated:
+        return _report(err, f"{prog}: terminated", EXIT_TERMINATED)
+    except OSError as error:
+        if error.filename is not None:  # a path the user gave, met where no check caught it
+            name = os.fsdecode(error.filename)
+            return _report(err, f"{name}: error: {error.strerror or error}", EXIT_BAD_INPUT)
+        return _internal(prog, error, debug)
+    except Exception as error:
+        exhausted = exhausted_in_bdd_library(error)
+        if exhausted is not None:
+            return _report(err, f"{prog}: error: {exhausted}", EXIT_INTERNAL)
+        return _internal(prog, error, debug)
+
+
+def _internal(prog: str, error: BaseException, debug: bool) -> int:
+    err = sys.stderr
+    if debug:
+        text = "".join(traceback.format_exception(error))
+        _report(err, text.rstrip("\n"), EXIT_INTERNAL)
+    return _report(err, f"{prog}: internal error: {type(error).__name__}: {error}"
+                        + ("" if debug else " (run with --debug for the traceback)"),
+                   EXIT_INTERNAL)
+
+
+def _report(err: Any, line: str, code: int) -> int:
+    """Write ``line`` on standard error if it can be written; return ``code``."""
+    try:
+        err.write(line + "\n")
+        err.flush()
+    except (StreamError, OSError, ValueError):
+        pass
+    return code
 
 
 def _exit_code(code: object) -> int:
     # As Python reads SystemExit's argument: None is success, an integer is the code, anything
     # else is printed on standard error and gives 1.
     if code is None:
-        return 0
+        return EXIT_OK
     if isinstance(code, int):
         return code
-    sys.stderr.write(f"{code}\n")
-    return 1
+    _report(sys.stderr, str(code), EXIT_NEGATIVE)
+    return EXIT_NEGATIVE
 
 
-def _end(code: int) -> NoReturn:
-    if _threads_running():
-        sys.exit(code)  # the usual exit waits for them
-    # What the interpreter itself calls at exit; private by name, in every Python 3 (typeshed
-    # declares it).
-    atexit._run_exitfuncs()
-    for stream in (sys.stdout, sys.stderr):
-        # A closed pipe or stream: nothing more can be written there.
-        with contextlib.suppress(OSError, ValueError):
+def _settle(*streams: _Guarded) -> None:
+    """Leave every stream so that the interpreter's own last flush at exit cannot fail (it
+    would print a second message and exit 120): a stream that failed, or still cannot be
+    flushed, has its descriptor pointed at ``/dev/null``."""
+    for stream in streams:
+        try:
             stream.flush()
-    os._exit(code)
+            continue
+        except (StreamError, ValueError):
+            pass
+        try:
+            fd = stream.fileno()
+            null = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(null, fd)
+            os.close(null)
+        except (OSError, ValueError):
+            pass
 
 
-def _threads_running() -> bool:
-    threading = sys.modules.get("threading")
-    return threading is not None and threading.active_count() > 1
+def _terminate(signum: int, frame: FrameType | None) -> None:
+    raise Terminated

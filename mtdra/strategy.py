@@ -17,14 +17,12 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from itertools import chain
-from pathlib import Path
 from typing import Any
 
-from mtdra.errors import InputError
+from mtdra.output import write_chunks
 
 FORMAT = "mtdra-strategy"
 VERSION = 1
@@ -158,7 +156,7 @@ class ExplicitStrategy:
 
     def write(self, path: str | os.PathLike[str]) -> None:
         """Write :meth:`to_json` to ``path`` atomically (a temporary file, then a rename)."""
-        write_chunks_atomic(Path(path), self.json_chunks())
+        write_chunks(path, self.json_chunks())
 
 
 def json_chunks(head: dict[str, Any], states: Iterable[str],
@@ -233,33 +231,3 @@ def _object_template(keys: list[str], placeholders: list[str]) -> str:
     items = ",\n".join(f"    {key.replace('%', '%%')}: {mark}"
                         for key, mark in zip(keys, placeholders, strict=True))
     return "{\n" + items + "\n   }"
-
-
-def write_output(path: str | Path, text: str) -> None:
-    """Write a command's output file atomically (``write_text_atomic``); an ``InputError``
-    naming the file if it cannot be written."""
-    try:
-        write_text_atomic(Path(path), text)
-    except OSError as error:
-        raise InputError(f"cannot write the file: {error.strerror}",
-                         filename=str(path)) from None
-
-
-def write_text_atomic(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` so that readers see either the old file or the whole new one."""
-    write_chunks_atomic(path, [text])
-
-
-def write_chunks_atomic(path: Path, chunks: Iterable[str]) -> None:
-    """Write the concatenated ``chunks`` to ``path`` as :func:`write_text_atomic` does."""
-    directory = path.parent if str(path.parent) else Path(".")
-    handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", dir=directory)
-    try:
-        with os.fdopen(handle, "w", encoding="utf-8", newline="\n") as stream:
-            for chunk in chunks:
-                stream.write(chunk)
-        os.chmod(temporary, 0o644)
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise

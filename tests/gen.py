@@ -6,7 +6,7 @@ env values; sys safety and both liveness sections anything (``moore=True``: sys 
 next env value, as Moore semantics requires). Integer terms mix variables, small constants and
 ``+``/``-`` (over unbounded integers, so ``x' = x + 1`` can be false at the top of the domain).
 
-Sizes are kept small so that the brute-force solver in ``verify.explicit_solver`` stays fast:
+Sizes are kept small so that the brute-force solver in ``mtdra.verify.explicit_solver`` stays fast:
 ``max_env_bits`` and ``max_sys_bits`` bound the bits each side uses (a bool is 1 bit, 0..2 and
 1..3 are 2 bits, 0..4 is 3 bits).
 """

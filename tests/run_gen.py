@@ -1,5 +1,5 @@
 """Hypothesis strategies for random grids and discrete paths, and the plain-data form of an
-in-memory hybrid run that ``verify.run_check.check_run`` reads (what run.json and
+in-memory hybrid run that ``mtdra.verify.run_check.check_run`` reads (what run.json and
 trajectory.csv hold, without files)."""
 
 from __future__ import annotations

@@ -39,27 +39,24 @@ def scenarios(
 ) -> Scenario:
     """A random valid scenario (see the module docstring); ``semantics`` fixes the semantics,
     ``both_may_stay`` lets both sides stay."""
-    rows = draw(st.integers(1, max_rows), label="rows")
-    cols = draw(st.integers(1, max_cols), label="cols")
+    rows = draw(st.integers(1, max_rows))
+    cols = draw(st.integers(1, max_cols))
     every = [(i, j) for i in range(1, rows + 1) for j in range(1, cols + 1)]
     assume(len(every) >= 2)
-    obstacles = frozenset(draw(st.lists(st.sampled_from(every), max_size=3, unique=True),
-                               label="obstacles"))
+    obstacles = frozenset(draw(st.lists(st.sampled_from(every), max_size=3, unique=True)))
     free = [c for c in every if c not in obstacles]
     assume(len(free) >= 2)
-    count = min(len(free), draw(st.integers(1, max_targets), label="target count"))
+    count = min(len(free), draw(st.integers(1, max_targets)))
     targets = tuple(draw(st.lists(st.sampled_from(free), min_size=count, max_size=count,
-                                  unique=True), label="targets"))
-    two = len(every) <= 9 and draw(st.integers(0, 3), label="two defenders") == 0
+                                  unique=True)))
+    two = len(every) <= 9 and draw(st.integers(0, 3)) == 0
     defenders: tuple[Cell, ...] = tuple(
-        draw(st.lists(st.sampled_from(free), min_size=1 + two, max_size=1 + two),
-             label="defenders"))
+        draw(st.lists(st.sampled_from(free), min_size=1 + two, max_size=1 + two)))
     attacker_cells = [c for c in free if c not in defenders]
     assume(attacker_cells)
-    attacker = draw(st.sampled_from(attacker_cells), label="attacker")
-    chosen = semantics if semantics is not None else draw(st.sampled_from(list(Semantics)),
-                                                          label="semantics")
-    drawn = draw(rules(captures), label="rules")
+    attacker = draw(st.sampled_from(attacker_cells))
+    chosen = semantics if semantics is not None else draw(st.sampled_from(list(Semantics)))
+    drawn = draw(rules(captures))
     if both_may_stay:
         drawn = Rules(True, True, drawn.capture, drawn.neighbourhood)
     return Scenario(

@@ -257,7 +257,7 @@ def test_the_profile_tables_classify_each_sample() -> None:
         # writing the file: Python formatting, then the write system call
         "main (mtdra/cli.py:73);StrategyTable.write (mtdra/gr1/bulk.py:115);item_blocks (mtdra/"
         "strategy.py:222) 1",
-        "main (mtdra/cli.py:73);StrategyTable.write (mtdra/gr1/bulk.py:115);write_chunks_atomic"
+        "main (mtdra/cli.py:73);StrategyTable.write (mtdra/gr1/bulk.py:115);write_chunks"
         " (mtdra/strategy.py:210);write (libc.so.6) 1",
     ]
     text = tables(parse_raw(raw))
@@ -285,15 +285,11 @@ def test_sources_are_byte_compiled_before_the_runs(tmp_path: Path) -> None:
     assert [p.name.split(".")[0] for p in (package / "__pycache__").iterdir()] == ["module"]
 
 
-def test_mtdras_caches_are_filled_before_the_runs(tmp_path: Path) -> None:
-    env = {**os.environ, "XDG_CACHE_HOME": str(tmp_path / "cache")}
-    env.pop("MTDRA_NO_CACHE", None)
+def test_the_warm_up_run_synthesizes_before_the_measured_ones(tmp_path: Path) -> None:
     code = ("from pathlib import Path; from bench.tools import warm_up; "
             f"warm_up(Path({str(tmp_path)!r}))")
-    subprocess.run([sys.executable, "-c", code], env=env, check=True, timeout=300)
-    cache = tmp_path / "cache" / "mtdra"
-    assert len(list(cache.glob("parser-*.code"))) == 1
-    assert len(list(cache.glob("dataclass-code-*.marshal"))) == 1
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=300,
+                   env={**os.environ, "PYTHONPATH": str(ROOT)})
     assert json.loads((tmp_path / "warm-up-strategy.json").read_text())["states"]
 
 

@@ -14,7 +14,7 @@ from mtdra.gr1 import synthesize
 from mtdra.scenario.generate import generate_int, generate_onehot
 from mtdra.scenario.model import Capture, Cell, Scenario
 from mtdra.spec import parse_spec
-from verify.strategy_check import check_strategy
+from mtdra.verify.strategy_check import check_strategy
 
 
 def _cell(values: dict[str, Any], vehicle: str, scenario: Scenario) -> Cell:

@@ -33,10 +33,10 @@ from mtdra.spec import parse_spec, print_expr
 from mtdra.spec.ast import Owner
 from mtdra.spec.gr1spec import GR1Spec, InitMode, Kind, Semantics, Variable
 from mtdra.strategy import ExplicitStrategy
-from verify.objective import check_objective
-from verify.strategy_check import check_strategy
-from verify.strategy_file import read_strategy
-from verify.symbolic_check import check_strategy_symbolically, check_symbolic_strategy
+from mtdra.verify.objective import check_objective
+from mtdra.verify.strategy_check import check_strategy
+from mtdra.verify.strategy_file import read_strategy
+from mtdra.verify.symbolic_check import check_strategy_symbolically, check_symbolic_strategy
 
 ROOT = Path(__file__).resolve().parent.parent
 PAPER = ROOT / "examples" / "paper_example1.yaml"
@@ -375,7 +375,7 @@ def test_synth_writes_a_one_hot_symbolic_strategy_in_the_booleans(tmp_path: Path
     import io
 
     from mtdra.commands.synth import SynthOptions, synth
-    from verify.cli import main as verify
+    from mtdra.verify.cli import main as verify
 
     spec = parse_spec(generate_onehot(load_scenario(PAPER)), "paper_example1.gr1")
     written = []

@@ -25,8 +25,8 @@ from mtdra.spec.ast import (
     Temporal,
 )
 from mtdra.spec.gr1spec import GR1Part, GR1Spec, InitMode, Kind, Semantics, Variable
-from verify.evaluate import EvaluationError, evaluate, holds, names_read
-from verify.explicit_solver import build_game, explicit_realizable, explicit_solve
+from mtdra.verify.evaluate import EvaluationError, evaluate, holds, names_read
+from mtdra.verify.explicit_solver import build_game, explicit_realizable, explicit_solve
 
 MEALY, MOORE = Semantics.MEALY, Semantics.MOORE
 FE, FF, EF, EE = (

@@ -2,7 +2,7 @@
 
 For every random spec, semantics and BDD backend: the verdicts agree for all four init modes,
 the winning regions agree (when the symbolic solve ran to completion), and every synthesized
-strategy passes the independent check of ``verify.strategy_check``.
+strategy passes the independent check of ``mtdra.verify.strategy_check``.
 """
 
 from __future__ import annotations
@@ -21,10 +21,10 @@ from mtdra.gr1 import Solution, solve, synthesize
 from mtdra.gr1.solver import _Fixpoint
 from mtdra.spec.ast import BoolConst
 from mtdra.spec.gr1spec import GR1Spec, InitMode, Semantics
-from verify.evaluate import holds
-from verify.explicit_solver import explicit_solve
-from verify.report import ViolationKind
-from verify.strategy_check import check_strategy
+from mtdra.verify.evaluate import holds
+from mtdra.verify.explicit_solver import explicit_solve
+from mtdra.verify.report import ViolationKind
+from mtdra.verify.strategy_check import check_strategy
 
 BACKENDS = ("cudd", "autoref")
 

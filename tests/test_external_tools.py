@@ -20,13 +20,13 @@ import pytest
 from gen import gr1_specs
 from hypothesis import HealthCheck, given, settings
 
-from exporters import promela, smv_loop
 from mtdra.cli import main
+from mtdra.exporters import promela, smv_loop
 from mtdra.gr1 import synthesize
 from mtdra.inputs import load_spec_or_scenario
 from mtdra.spec.gr1spec import GR1Spec
-from verify.strategy_check import check_strategy
-from verify.strategy_file import read_strategy
+from mtdra.verify.strategy_check import check_strategy
+from mtdra.verify.strategy_file import read_strategy
 
 ROOT = Path(__file__).resolve().parent.parent
 PAPER = ROOT / "examples" / "paper_example1.yaml"

@@ -22,7 +22,7 @@ from hypothesis import strategies as st
 from mtdra.errors import SpecError
 from mtdra.spec import ast, parse_spec, parse_text
 from mtdra.spec.expand import Expander
-from verify.evaluate import evaluate  # an evaluator of core formulas that mtdra does not use
+from mtdra.verify.evaluate import evaluate  # an evaluator of core formulas that mtdra does not use
 
 CELLS = [f"a[{i}][{j}]" for i in range(1, 4) for j in range(1, 4)]
 VALUATIONS = [dict.fromkeys(CELLS, False), dict.fromkeys(CELLS, True)] + [

@@ -9,9 +9,9 @@ import pytest
 from gen import gr1_specs
 from hypothesis import HealthCheck, given, settings
 
-from exporters import slugsin, structuredslugs
-from exporters.slugs_import import SlugsImportError, read_slugsin, read_structuredslugs
 from mtdra.cli import main
+from mtdra.exporters import slugsin, structuredslugs
+from mtdra.exporters.slugs_import import SlugsImportError, read_slugsin, read_structuredslugs
 from mtdra.gr1 import solve
 from mtdra.inputs import load_spec_or_scenario
 from mtdra.spec import parse_spec

@@ -1,5 +1,5 @@
-"""The verifier must not trust the solver it checks, and the package must not pull in the
-top-level ``verify`` and ``exporters`` packages.
+"""The verifier must not trust the solver it checks, and the solving library must not pull in
+the verifier (``mtdra.verify``) or the exporters (``mtdra.exporters``).
 
 Checked two ways: by importing in a fresh interpreter and looking at ``sys.modules``, and by
 reading every ``import`` statement in ``verify/`` (which also catches imports inside functions).
@@ -13,13 +13,13 @@ import subprocess
 import sys
 from pathlib import Path
 
-import verify
+import mtdra.verify
 
 FORBIDDEN_IN_VERIFY = ("mtdra.gr1", "mtdra.symbolic", "mtdra.strategy", "dd")
 # The symbolic mode has its own BDD code on dd; it still may not touch the solver's.
-SYMBOLIC_MODULE = "verify.symbolic_check"
+SYMBOLIC_MODULE = "mtdra.verify.symbolic_check"
 FORBIDDEN_IN_SYMBOLIC = ("mtdra.gr1", "mtdra.symbolic", "mtdra.strategy")
-VERIFY_DIR = Path(verify.__file__).parent
+VERIFY_DIR = Path(mtdra.verify.__file__).parent
 
 
 def _modules_after(code: str) -> set[str]:
@@ -36,17 +36,17 @@ def _is_forbidden(module: str, forbidden: tuple[str, ...]) -> bool:
 
 
 def _verify_modules() -> list[str]:
-    return sorted(f"verify.{p.stem}" for p in VERIFY_DIR.glob("*.py")
-                  if p.stem != "__init__" and f"verify.{p.stem}" != SYMBOLIC_MODULE)
+    return sorted(f"mtdra.verify.{p.stem}" for p in VERIFY_DIR.glob("*.py")
+                  if p.stem != "__init__" and f"mtdra.verify.{p.stem}" != SYMBOLIC_MODULE)
 
 
 def test_importing_every_verify_module_loads_no_solver_code() -> None:
     modules = _verify_modules()
-    assert "verify.strategy_check" in modules and "verify.explicit_solver" in modules
+    assert "mtdra.verify.strategy_check" in modules and "mtdra.verify.explicit_solver" in modules
     # The CLI also loads the spec parser when it runs; load it here too.
     code = "\n".join(f"import {m}" for m in [*modules, "mtdra.spec"])
     loaded = _modules_after(code)
-    assert "verify.strategy_check" in loaded  # the imports did happen
+    assert "mtdra.verify.strategy_check" in loaded  # the imports did happen
     bad = sorted(m for m in loaded if _is_forbidden(m, FORBIDDEN_IN_VERIFY))
     assert bad == []
 
@@ -61,8 +61,8 @@ def test_running_the_verifier_cli_loads_no_solver_code(tmp_path: Path) -> None:
     strategy = tmp_path / "s.json"
     strategy.write_text("{}", encoding="utf-8")
     code = (
-        "import verify.cli\n"
-        f"assert verify.cli.main([{str(strategy)!r}]) == 2\n"
+        "import mtdra.verify.cli\n"
+        f"assert mtdra.verify.cli.main([{str(strategy)!r}]) == 2\n"
     )
     loaded = _modules_after(code)
     assert sorted(m for m in loaded if _is_forbidden(m, FORBIDDEN_IN_VERIFY)) == []
@@ -85,7 +85,7 @@ def test_no_import_statement_in_verify_names_the_solver() -> None:
             elif isinstance(node, ast.Attribute) and node.attr == "import_module":
                 names = ["importlib.import_module"]
             dynamic = ("__import__", "importlib")
-            forbidden = (FORBIDDEN_IN_SYMBOLIC if f"verify.{path.stem}" == SYMBOLIC_MODULE
+            forbidden = (FORBIDDEN_IN_SYMBOLIC if f"mtdra.verify.{path.stem}" == SYMBOLIC_MODULE
                          else FORBIDDEN_IN_VERIFY)
             offenders += [
                 f"{path.name}:{getattr(node, 'lineno', '?')}: {n}"
@@ -105,7 +105,8 @@ def test_the_forbidden_list_would_catch_a_solver_import() -> None:
 
 
 def test_importing_mtdra_loads_neither_verify_nor_exporters() -> None:
-    # The library proper; the command line may load ``verify.command`` lazily for a subcommand.
+    # The library proper; the command line may load ``mtdra.verify.command`` lazily for a
+    # subcommand.
     loaded = _modules_after("import mtdra, mtdra.spec, mtdra.gr1, mtdra.strategy")
     assert "mtdra.gr1" in loaded
-    assert sorted(m for m in loaded if _is_forbidden(m, ("verify", "exporters"))) == []
+    assert sorted(m for m in loaded if _is_forbidden(m, ("mtdra.verify", "mtdra.exporters"))) == []

@@ -1,4 +1,4 @@
-"""The semantic objective check (``verify.objective``): strategies synthesized from generated
+"""The semantic objective check (``mtdra.verify.objective``): strategies synthesized from generated
 specs win their scenario's game; mutants fail, naming the violated objective; the CLI's
 ``--scenario``.
 """
@@ -21,11 +21,11 @@ from mtdra.scenario.generate import generate_int, generate_onehot
 from mtdra.scenario.model import Capture, Rules, Scenario, load_scenario
 from mtdra.spec import parse_spec
 from mtdra.spec.gr1spec import Semantics
-from verify.cli import main
-from verify.objective import check_objective
-from verify.report import ViolationKind
-from verify.scenario_game import GameState, next_phase, over, scenario_realizable
-from verify.strategy_check import check_strategy
+from mtdra.verify.cli import main
+from mtdra.verify.objective import check_objective
+from mtdra.verify.report import ViolationKind
+from mtdra.verify.scenario_game import GameState, next_phase, over, scenario_realizable
+from mtdra.verify.strategy_check import check_strategy
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 NO_SWAP = (Capture.SAME_CELL, Capture.ADJACENT)
@@ -125,7 +125,7 @@ def won_scenarios(draw: st.DrawFn, mealy: bool = False,
     Mutants that change one answer of a Moore strategy break Moore first, hence ``mealy``."""
     scenario = draw(scenarios(max_rows=4, max_cols=4, captures=NO_SWAP,
                               semantics=Semantics.MEALY if mealy else None,
-                              both_may_stay=both_may_stay), label="scenario")
+                              both_may_stay=both_may_stay))
     data = strategy_of(scenario)
     assume(data is not None)
     assert data is not None

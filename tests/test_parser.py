@@ -11,12 +11,10 @@
 from __future__ import annotations
 
 import itertools
-import marshal
 import os
 import re
 import subprocess
 import sys
-import types
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -26,6 +24,9 @@ from hypothesis import strategies as st
 from spec_gen import KEYWORDS
 
 from mtdra.spec import Kind, SpecError, ast, check_text, parse_spec, parse_text, print_expr
+from mtdra.spec.parser import MAX_DEPTH
+
+ROOT = Path(__file__).resolve().parent.parent
 
 EXAMPLE_TEXT = (Path(__file__).resolve().parent.parent / "examples" / "paper_example1.gr1"
                 ).read_text(encoding="utf-8")
@@ -192,7 +193,7 @@ def test_overlong_integer_literal_is_a_spec_error() -> None:
     "sys x\nguarantee " + " | ".join(["x"] * 3000) + "\n",
 ])
 def test_deep_nesting_is_a_spec_error(text: str) -> None:
-    with pytest.raises(SpecError, match="nested too deeply"):
+    with pytest.raises(SpecError, match=f"nests more than {MAX_DEPTH} operators deep"):
         parse_spec(text, "deep.gr1")
 
 
@@ -418,58 +419,60 @@ def test_nested_reachability_with_a_conjunction_as_target() -> None:
             assert evaluate(safety, now, {"reach1_stage": k2}) == (k2 == met)
 
 
-def test_the_cached_parser_reads_as_the_freshly_built_one(tmp_path: Path) -> None:
-    from mtdra.spec import parser as parser_module
-
-    grammar = parser_module.find_spec("mtdra.grammar")
-    assert grammar is not None and grammar.origin is not None
-    text = Path(grammar.origin).with_name("mtdra.lark").read_text(encoding="utf-8")
-    path = tmp_path / "parser.code"
-    fresh = parser_module.load_runtime(text, None).Lark_StandAlone()
-    stored = parser_module.load_runtime(text, str(path)).Lark_StandAlone()  # writes the cache
-    written = path.read_bytes()
-    assert written and not list(tmp_path.glob("*.part"))
-    loaded = parser_module.load_runtime(text, str(path)).Lark_StandAlone()  # reads it back
-    assert path.read_bytes() == written
-    for spec_text in [*SMALL_SPECS, EXAMPLE_TEXT]:
-        tree = fresh.parse(spec_text)
-        assert stored.parse(spec_text) == tree
-        assert loaded.parse(spec_text) == tree
-    # A damaged cache file, one that holds no code or the code of another key (another
-    # grammar, lark or Python) only costs a rebuild.
-    other = marshal.dumps((b"another key", compile("x = 1", "<other>", "exec")))
-    for damage in (b"not a parser", written[: len(written) // 2], marshal.dumps(1), other):
-        path.write_bytes(damage)
-        rebuilt = parser_module.load_runtime(text, str(path)).Lark_StandAlone()
-        assert rebuilt.parse(EXAMPLE_TEXT) == fresh.parse(EXAMPLE_TEXT)
-        key, code = marshal.loads(path.read_bytes())  # written again
-        assert key == parser_module.cache_key(text) and isinstance(code, types.CodeType)
+def test_the_committed_parser_is_the_parser_of_the_grammar() -> None:
+    """``mtdra/spec/lalr_parser.py`` is what ``tools/generate_parser.py`` writes for the grammar
+    and the installed lark: regenerating it gives the same bytes."""
+    done = subprocess.run([sys.executable, str(ROOT / "tools" / "generate_parser.py"),
+                           "--check"], capture_output=True, text=True, timeout=300, check=False)
+    assert done.returncode == 0, done.stderr
 
 
-def test_a_run_with_the_parser_cached_does_not_import_lark(tmp_path: Path) -> None:
-    code = ("import sys; from mtdra.spec import parse_text; parse_text('env x : 0..3'); "
+def test_parsing_imports_neither_lark_nor_a_cache(tmp_path: Path) -> None:
+    code = ("import sys; from mtdra.spec import parse_spec; parse_spec('env x : 0..3'); "
             "print(sorted(m for m in sys.modules if m.split('.')[0] in ('lark', 'interegular')))")
     env = {**os.environ, "XDG_CACHE_HOME": str(tmp_path)}
-    env.pop("MTDRA_NO_CACHE", None)
-    runs = [subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                           env=env, timeout=120, check=True).stdout.strip() for _ in range(2)]
-    assert runs[0] != "[]"  # the first run generates the parser with lark
-    assert runs[1] == "[]"
-    assert len(list((tmp_path / "mtdra").glob("parser-*.code"))) == 1
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          env=env, timeout=120, check=True)
+    assert done.stdout.strip() == "[]"
+    assert list(tmp_path.iterdir()) == []
 
 
-def test_the_cache_folder_follows_xdg_and_can_be_turned_off(
-        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    from mtdra.spec.parser import cache_file
+def _chain(operator: str, count: int) -> str:
+    return "sys a\nguarantee G (" + f" {operator} ".join(["a"] * count) + ")\n"
 
-    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
-    monkeypatch.delenv("MTDRA_NO_CACHE", raising=False)
-    path = cache_file("grammar text")
-    assert path is not None and Path(path).parent == tmp_path / "mtdra"
-    assert cache_file("other text") != path
-    monkeypatch.setenv("MTDRA_NO_CACHE", "1")
-    assert cache_file("grammar text") is None
-    monkeypatch.delenv("MTDRA_NO_CACHE")
-    (tmp_path / "file").write_text("x")
-    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "file"))
-    assert cache_file("grammar text") is None
+
+@pytest.mark.parametrize("operator", ["->", "&", "|", "<->"])
+def test_a_formula_nested_deeper_than_the_limit_is_a_located_error(operator: str) -> None:
+    text = _chain(operator, 20_000)
+    with pytest.raises(SpecError) as caught:
+        parse_spec(text, "deep.gr1")
+    error = caught.value
+    assert error.message == f"this formula nests more than {MAX_DEPTH} operators deep"
+    assert error.span is not None and error.span.line == 2
+    shown = str(error).splitlines()
+    assert shown[0].startswith("deep.gr1:2:") and len(shown[1]) < 120
+
+
+def test_a_formula_at_the_limit_goes_through_every_stage(tmp_path: Path) -> None:
+    """At :data:`MAX_DEPTH` the checker, the solver, the exporters and both verifiers (each in
+    a program of its own, as users run them) accept the formula."""
+    # G, the MAX_DEPTH - 2 operators -> under it, and the last atom: MAX_DEPTH levels in all.
+    spec = tmp_path / "deep.gr1"
+    spec.write_text("sys a\nguarantee G F a\nguarantee G ("
+                    + " -> ".join(["a"] * (MAX_DEPTH - 1)) + ")\n")
+    strategy = tmp_path / "s.json"
+    for argv in (["-m", "mtdra", "synth", str(spec), "-o", str(strategy)],
+                 ["-m", "mtdra.verify.cli", str(strategy)],
+                 ["-m", "mtdra.verify.cli", "--symbolic", str(strategy)],
+                 *(["-m", "mtdra", "export", str(spec), "--format", f, "-o",
+                    str(tmp_path / f"deep.{f}")]
+                   for f in ("structuredslugs", "slugsin", "smv", "tlsf"))):
+        done = subprocess.run([sys.executable, *argv], capture_output=True, text=True,
+                              timeout=300, check=False)
+        assert done.returncode == 0, (argv, done.stderr)
+    deeper = tmp_path / "deeper.gr1"
+    deeper.write_text(spec.read_text().replace("G (a", "G (a -> a"))
+    done = subprocess.run([sys.executable, "-m", "mtdra", "check", str(deeper)],
+                          capture_output=True, text=True, timeout=300, check=False)
+    assert done.returncode == 2
+    assert f"nests more than {MAX_DEPTH} operators deep" in done.stderr

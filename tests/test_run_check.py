@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from run_gen import PathCase, checker_input, one_vehicle, path_cases
 
 from mtdra.hybrid import ControllerOptions, FieldKind, Grid, sample, simulate_paths
-from verify.run_check import check_run
+from mtdra.verify.run_check import check_run
 
 PROPERTY = settings(max_examples=60, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow])

@@ -1,5 +1,5 @@
-"""The explicit grid game (``verify.scenario_game``): hand-made scenarios with verdicts worked out
-by hand, then the main property: on random scenarios its verdict (and its winning set on the
+"""The explicit grid game (``mtdra.verify.scenario_game``): hand-made scenarios with verdicts worked
+out by hand, then the main property: on random scenarios its verdict (and its winning set on the
 reachable states) equals that of ``mtdra generate`` + the symbolic GR(1) solver, for the integer
 and the one-hot encoding.
 
@@ -22,7 +22,7 @@ from mtdra.scenario.generate import generate_int
 from mtdra.scenario.model import Capture, OptimalRules, Rules, Scenario, load_scenario
 from mtdra.spec import parse_spec
 from mtdra.spec.gr1spec import Semantics
-from verify.scenario_game import GameState, caught, scenario_realizable, solve_scenario
+from mtdra.verify.scenario_game import GameState, caught, scenario_realizable, solve_scenario
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 

@@ -14,7 +14,7 @@ from mtdra.hybrid.closed_loop import run_strategy
 from mtdra.hybrid.defenders import parse_defender
 from mtdra.hybrid.geometry import Grid
 from mtdra.scenario.model import cell_label, load_scenario
-from verify.run_check import check_run, check_run_dir
+from mtdra.verify.run_check import check_run, check_run_dir
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 EXAMPLE1 = EXAMPLES / "paper_example1.yaml"

@@ -103,6 +103,10 @@ CASES: list[tuple[str, str, int, int, str]] = [
      "expected a constant integer here"),
     ("guard reads a variable", A3 + "sys b\nguarantee forall i in 1..3 if b: a[i]\n", 3, 31,
      "guard must be decidable at compile time"),
+    ("bound reads a variable", "sys k : 1..3\nsys a[1..k]\n", 2, 10,
+     "'k' is a variable, not a constant"),
+    ("bound uses a define before its definition", "sys x : 0..n\ndefine n := 3\n", 1, 12,
+     "define 'n' is used before its definition on line 2"),
     # -- GR(1) shape ----------------------------------------------------------------------------
     ("F G p", "sys p\nguarantee F G p\n", 2, 11, "this formula is not GR(1)"),
     ("G (a U b)", "sys a, b\nguarantee G (a U b)\n", 2, 14, "temporal operator 'U' not allowed"),

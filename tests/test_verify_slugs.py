@@ -22,19 +22,19 @@ from gen import gr1_specs
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
-from exporters.slugs_names import bit_names, to_slugs
-from exporters.slugsin import export_spec
 from mtdra.errors import InputError
+from mtdra.exporters.slugs_names import bit_names, to_slugs
+from mtdra.exporters.slugsin import export_spec
 from mtdra.gr1 import synthesize
 from mtdra.scenario.generate import generate_int
 from mtdra.scenario.model import load_scenario
 from mtdra.spec import parse_spec
 from mtdra.spec.gr1spec import GR1Spec, Semantics
-from verify.cli import main
-from verify.objective import check_objective
-from verify.report import ViolationKind
-from verify.slugs_strategy import from_slugs, is_slugs_strategy
-from verify.strategy_check import check_strategy
+from mtdra.verify.cli import main
+from mtdra.verify.objective import check_objective
+from mtdra.verify.report import ViolationKind
+from mtdra.verify.slugs_strategy import from_slugs, is_slugs_strategy
+from mtdra.verify.strategy_check import check_strategy
 
 ROOT = Path(__file__).resolve().parent.parent
 GOLDEN = ROOT / "tests" / "golden"

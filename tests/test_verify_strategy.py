@@ -20,12 +20,12 @@ from mtdra.errors import InputError
 from mtdra.gr1 import synthesize
 from mtdra.spec import parse_spec
 from mtdra.spec.gr1spec import GR1Spec
-from verify.cli import main
-from verify.evaluate import holds
-from verify.graph import shortest_path, strongly_connected_components
-from verify.report import ViolationKind
-from verify.strategy_check import check_strategy
-from verify.valuations import all_valuations, satisfying_moves
+from mtdra.verify.cli import main
+from mtdra.verify.evaluate import holds
+from mtdra.verify.graph import shortest_path, strongly_connected_components
+from mtdra.verify.report import ViolationKind
+from mtdra.verify.strategy_check import check_strategy
+from mtdra.verify.valuations import all_valuations, satisfying_moves
 
 Values = dict[str, Any]
 
@@ -591,12 +591,13 @@ def test_the_explicit_check_refuses_more_states_than_its_limit(
 def test_progress_is_reported_on_stderr(
     capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    import verify.strategy_check
+    import mtdra.verify.strategy_check
 
-    monkeypatch.setattr(verify.strategy_check, "PROGRESS_EVERY", 2)
+    monkeypatch.setattr(mtdra.verify.strategy_check, "PROGRESS_EVERY", 2)
     path = tmp_path / "grant.json"
     path.write_text(json.dumps(grant_strategy()), encoding="utf-8")
     assert main([str(path), "--progress"]) == 0
     lines = capsys.readouterr().err.splitlines()
-    assert lines and all(line.startswith("explored ") for line in lines)
-    assert lines[0].startswith("explored 2 states")
+    prefix = "mtdra-verify: progress: explored "
+    assert lines and all(line.startswith(prefix) for line in lines)
+    assert lines[0].startswith(prefix + "2 states")

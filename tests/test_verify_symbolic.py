@@ -1,4 +1,4 @@
-"""The verifier's symbolic mode (``verify.symbolic_check``) against its explicit mode.
+"""The verifier's symbolic mode (``mtdra.verify.symbolic_check``) against its explicit mode.
 
 Both search breadth first, so on any strategy they agree on the verdict, on the step of the
 first safety-like violation (init, dead end, safety, Moore; two kinds may show at the same
@@ -26,12 +26,12 @@ from mtdra.scenario.generate import generate_onehot
 from mtdra.scenario.model import load_scenario
 from mtdra.spec import parse_spec
 from mtdra.spec.gr1spec import GR1Spec, InitMode, Semantics
-from verify.cli import main
-from verify.evaluate import holds
-from verify.report import CheckResult, ViolationKind
-from verify.strategy_check import check_strategy_file
-from verify.strategy_file import read_strategy
-from verify.symbolic_check import check_strategy_symbolically
+from mtdra.verify.cli import main
+from mtdra.verify.evaluate import holds
+from mtdra.verify.report import CheckResult, ViolationKind
+from mtdra.verify.strategy_check import check_strategy_file
+from mtdra.verify.strategy_file import read_strategy
+from mtdra.verify.symbolic_check import check_strategy_symbolically
 
 ROOT = Path(__file__).resolve().parent.parent
 HUB_TEXT = (ROOT / "tests" / "golden" / "hub.gr1").read_text(encoding="utf-8")

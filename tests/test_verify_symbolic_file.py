@@ -19,9 +19,9 @@ from mtdra.gr1 import dump_symbolic, solve
 from mtdra.gr1.symbolic_strategy import bdd_json, strategy_relation
 from mtdra.spec import parse_spec
 from mtdra.spec.gr1spec import GR1Spec, InitMode, Semantics
-from verify.cli import main
-from verify.report import ViolationKind
-from verify.symbolic_check import check_symbolic_strategy
+from mtdra.verify.cli import main
+from mtdra.verify.report import ViolationKind
+from mtdra.verify.symbolic_check import check_symbolic_strategy
 
 ROOT = Path(__file__).resolve().parent.parent
 HUB_TEXT = (ROOT / "tests" / "golden" / "hub.gr1").read_text(encoding="utf-8")

@@ -2,15 +2,16 @@
 strategy independently.
 
 The spec is the one embedded in the strategy file (``spec.text``) unless ``--spec`` names a
-file. The strategy is checked against every environment (see ``verify.strategy_check``). With
+file. The strategy is checked against every environment (see ``mtdra.verify.strategy_check``). With
 ``--scenario`` the strategy is also checked against the scenario's game itself, against every
-defender its rules allow (``verify.objective``); both checks must pass.
+defender its rules allow (``mtdra.verify.objective``); both checks must pass.
 
 A strategy written by Slugs (``slugs --explicitStrategy --jsonOutput``) is recognised and
-read as one of ours (``verify.slugs_strategy``); it holds no spec, so ``--spec`` is needed,
+read as one of ours (``mtdra.verify.slugs_strategy``); it holds no spec, so ``--spec`` is needed,
 and ``--init`` says which initial-state rule Slugs was run with.
-Exit codes: 0 verified, 1 violated (a counterexample is printed), 2 bad input (the error is
-printed as ``file: error: ...``, without a traceback).
+Exit codes: 0 verified, 1 violated (a counterexample is printed), 2 bad input or I/O (the
+error is printed as ``file: error: ...``, without a traceback), 3 an internal error or an
+exhausted ``--time-limit`` or ``--memory-limit``.
 """
 
 from __future__ import annotations
@@ -22,18 +23,23 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import NoReturn, TypeVar
 
-from mtdra.errors import InputError, MtdraError, Span
-from mtdra.process import input_read, run_program
+from mtdra.errors import InputError, MtdraError
+from mtdra.process import VersionAction, add_debug_option, run_program
+from mtdra.readers import parse_json
+from mtdra.resources import Progress, add_limit_options, limits
 from mtdra.spec.gr1spec import GR1Spec, InitMode
-from verify.objective import ObjectiveResult, check_objective
-from verify.report import CheckResult
-from verify.slugs_strategy import from_slugs, is_slugs_strategy
-from verify.strategy_check import EXPLICIT_LIMIT, Progress, check_strategy
-from verify.strategy_file import SYMBOLIC_FORMAT, read_spec_source
+from mtdra.verify.objective import ObjectiveResult, check_objective
+from mtdra.verify.report import CheckResult
+from mtdra.verify.slugs_strategy import from_slugs, is_slugs_strategy
+from mtdra.verify.strategy_check import EXPLICIT_LIMIT, check_strategy
+from mtdra.verify.strategy_check import Progress as ProgressCallback
+from mtdra.verify.strategy_file import SYMBOLIC_FORMAT, read_spec_source
 
 EXIT_VERIFIED = 0
 EXIT_VIOLATED = 1
 EXIT_BAD_INPUT = 2
+
+_progress = Progress("mtdra-verify", enabled=False)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -59,9 +65,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
              f"(default {EXPLICIT_LIMIT}); --symbolic has no such limit",
     )
     parser.add_argument(
-        "--progress", action="store_true",
-        help="report the explicit search's progress on stderr",
+        "--progress", action=argparse.BooleanOptionalAction, default=None,
+        help="report the progress of a search longer than a few seconds on stderr (default: "
+             "when stderr is a terminal)",
     )
+    add_limit_options(parser)
     parser.add_argument(
         "--init", choices=[m.value for m in InitMode], default=InitMode.FORALL_EXISTS.value,
         help="for a Slugs strategy: the initial-state rule it was made under (default: "
@@ -71,10 +79,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Check one strategy and print the verdict; MtdraError on bad input."""
+    with limits(args.time_limit, args.memory_limit):
+        return _run(args)
+
+
+def _run(args: argparse.Namespace) -> int:
+    global _progress
+    _progress = Progress("mtdra-verify", args.progress)
     strategy_path = Path(args.strategy)
     spec_path = None if args.spec is None else Path(args.spec)
     data, spec = load_strategy(strategy_path, spec_path, InitMode(args.init))
-    input_read()
     where = str(strategy_path)
     if isinstance(data, dict) and data.get("format") == SYMBOLIC_FORMAT:
         if getattr(args, "scenario", None) is not None:
@@ -83,7 +97,7 @@ def run(args: argparse.Namespace) -> int:
         result = _located(lambda: _check_symbolic_file(data, strategy_path, spec), where)
         _print(result.to_json() if args.json else result.report(), args.json)
         return EXIT_VERIFIED if result.ok else EXIT_VIOLATED
-    progress = _report_progress if args.progress else None
+    progress = _report_progress if _progress.enabled else None
     result = _located(
         lambda: _check(data, spec, args.symbolic, args.max_states, progress), where)
     scenario_path = getattr(args, "scenario", None)
@@ -125,20 +139,14 @@ def load_strategy(
     """The parsed strategy file and the spec to check it against (embedded, or ``spec_path``).
 
     A Slugs explicit strategy (``--explicitStrategy --jsonOutput``) is read as one of ours
-    (``verify.slugs_strategy``); it holds no spec, so ``spec_path`` must be given.
+    (``mtdra.verify.slugs_strategy``); it holds no spec, so ``spec_path`` must be given.
     """
     where = str(strategy_path)
     try:
         text = strategy_path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as error:
         raise InputError(f"cannot read {where}: {error}") from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as error:
-        span = Span(error.lineno, error.colno, error.lineno, error.colno + 1)
-        raise InputError(
-            f"not valid JSON: {error.msg}", span, filename=where, source=text
-        ) from None
+    data = parse_json(text, where)
     if isinstance(data, dict) and "level_of_var" in data and "roots" in data:
         # dd's dump of a symbolic strategy: its description is in FILE.vars.json.
         meta_path = strategy_path.with_name(strategy_path.name + ".vars.json")
@@ -167,7 +175,7 @@ def _print(verdict: object, as_json: bool) -> None:
 
 def _check_symbolic_file(meta: dict[str, object], meta_path: Path, spec: GR1Spec
                          ) -> CheckResult:
-    from verify.symbolic_check import check_symbolic_strategy
+    from mtdra.verify.symbolic_check import check_symbolic_strategy
 
     name = meta.get("bdd_file")
     if not isinstance(name, str) or not name:
@@ -179,17 +187,16 @@ def _check_symbolic_file(meta: dict[str, object], meta_path: Path, spec: GR1Spec
 
 
 def _report_progress(states: int, transitions: int, depth: int) -> None:
-    sys.stderr.write(f"explored {states} states, {transitions} transitions, depth {depth}\n")
-    sys.stderr.flush()
+    _progress.report(f"explored {states} states, {transitions} transitions, depth {depth}")
 
 
 def _check(data: object, spec: GR1Spec, symbolic: bool, max_states: int = EXPLICIT_LIMIT,
-           progress: Progress | None = None) -> CheckResult:
+           progress: ProgressCallback | None = None) -> CheckResult:
     if not symbolic:
         return check_strategy(data, spec, max_states, progress)
     # Imported here: the BDD library loads only when asked for.
-    from verify.strategy_file import read_strategy
-    from verify.symbolic_check import check_strategy_symbolically
+    from mtdra.verify.strategy_file import read_strategy
+    from mtdra.verify.symbolic_check import check_strategy_symbolically
 
     return check_strategy_symbolically(read_strategy(data, spec), spec)
 
@@ -242,6 +249,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         description="Check a strategy against its GR(1) spec, for every environment "
                     "(and, with --scenario, against the scenario's game).",
     )
+    parser.add_argument("--version", action=VersionAction)
+    add_debug_option(parser)
     add_arguments(parser)
     args = parser.parse_args(argv)
     try:
@@ -249,14 +258,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     except MtdraError as error:
         sys.stderr.write(f"{error}\n")
         return EXIT_BAD_INPUT
-    except BrokenPipeError:
-        return EXIT_VERIFIED
 
 
 def console() -> NoReturn:
-    """The ``mtdra-verify`` program: ``main`` on the command line's arguments, started and
-    ended as ``mtdra.process`` describes."""
-    run_program(main)
+    """The ``mtdra-verify`` program: ``main`` on the command line's arguments, ended as
+    ``mtdra.process`` describes."""
+    run_program("mtdra-verify", main)
 
 
 if __name__ == "__main__":

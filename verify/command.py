@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from verify.cli import add_arguments, run
+from mtdra.verify.cli import add_arguments, run
 
 
 def register(subparsers: Any) -> None:

@@ -27,8 +27,8 @@ from dataclasses import dataclass
 from mtdra.errors import SpecError
 from mtdra.spec.ast import BoolConst, Expr
 from mtdra.spec.gr1spec import GR1Spec, InitMode, Semantics
-from verify.evaluate import Valuation, Value, compile_formula, holds, names_read
-from verify.valuations import all_valuations
+from mtdra.verify.evaluate import Valuation, Value, compile_formula, holds, names_read
+from mtdra.verify.valuations import all_valuations
 
 _TRUE = BoolConst(True)
 

@@ -7,7 +7,7 @@ The product of the strategy with every defender behaviour the scenario's rules a
 explored breadth first, so that each counterexample is a shortest trace:
 
 1. every initial state holds the starts and phase 0;
-2. from each reached state, every legal defender move (``verify.scenario_game``: only staying
+2. from each reached state, every legal defender move (``mtdra.verify.scenario_game``: only staying
    once the game is over) has a transition (else a dead end); the attacker's answer is a legal
    move (or a stay once over); the attacker is never captured (the capture rule of the
    scenario; for swap with the previous cells taken from the path, not from the strategy's
@@ -27,8 +27,8 @@ from dataclasses import dataclass
 from mtdra.errors import InputError
 from mtdra.scenario.model import Capture, Cell, Scenario, cell_label
 from mtdra.spec.gr1spec import Semantics
-from verify.graph import shortest_path, strongly_connected_components
-from verify.scenario_game import (
+from mtdra.verify.graph import shortest_path, strongly_connected_components
+from mtdra.verify.scenario_game import (
     GameState,
     attacker_moves,
     caught,
@@ -38,7 +38,7 @@ from verify.scenario_game import (
     next_phase,
     over,
 )
-from verify.strategy_file import json_array, json_object, read_spec_source
+from mtdra.verify.strategy_file import json_array, json_object, read_spec_source
 
 Value = bool | int
 

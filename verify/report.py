@@ -13,8 +13,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import Enum
 
-from verify.evaluate import Value
-from verify.valuations import format_value
+from mtdra.verify.evaluate import Value
+from mtdra.verify.valuations import format_value
 
 Pairs = tuple[tuple[str, Value], ...]
 

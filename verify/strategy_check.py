@@ -31,7 +31,7 @@ from dataclasses import dataclass
 from mtdra.errors import InputError
 from mtdra.spec.ast import BoolConst, Next, Side
 from mtdra.spec.gr1spec import GR1Part, GR1Spec, InitMode, Kind, Semantics
-from verify.evaluate import (
+from mtdra.verify.evaluate import (
     EvaluationError,
     Evaluator,
     Valuation,
@@ -40,10 +40,10 @@ from verify.evaluate import (
     compile_partial,
     holds,
 )
-from verify.graph import shortest_path, strongly_connected_components
-from verify.report import CheckResult, Counterexample, Pairs, TraceStep, ViolationKind
-from verify.strategy_file import StrategyFile, StrategyState, read_strategy
-from verify.valuations import (
+from mtdra.verify.graph import shortest_path, strongly_connected_components
+from mtdra.verify.report import CheckResult, Counterexample, Pairs, TraceStep, ViolationKind
+from mtdra.verify.strategy_file import StrategyFile, StrategyState, read_strategy
+from mtdra.verify.valuations import (
     format_valuation,
     part_label,
     satisfying_moves,

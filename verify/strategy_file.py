@@ -20,8 +20,8 @@ from typing import TypeVar
 from mtdra.errors import InputError
 from mtdra.spec.ast import Side
 from mtdra.spec.gr1spec import GR1Spec, InitMode, Kind, Semantics, Variable
-from verify.evaluate import Value
-from verify.valuations import format_value, in_domain
+from mtdra.verify.evaluate import Value
+from mtdra.verify.valuations import format_value, in_domain
 
 _Choice = TypeVar("_Choice", Semantics, InitMode)
 
@@ -29,7 +29,7 @@ FORMAT = "mtdra-strategy"
 VERSION = 1
 SYMBOLIC_FORMAT = "mtdra-symbolic-strategy"
 """The ``.vars.json`` of a symbolic strategy (``mtdra synth --symbolic``), checked by
-``verify.symbolic_check``."""
+``mtdra.verify.symbolic_check``."""
 
 
 @dataclass(frozen=True)

@@ -1,12 +1,13 @@
-"""The symbolic mode of ``mtdra-verify``: the checks of ``verify.strategy_check`` done with BDDs.
+"""The symbolic mode of ``mtdra-verify``: the checks of ``mtdra.verify.strategy_check``, done with
+BDDs.
 
-For games whose product is too large to walk state by state. The strategy is either a
-strategy.json (or a Slugs strategy read as one), whose states are numbered by extra BDD bits,
-or a symbolic strategy written by ``mtdra synth --symbolic`` (``verify.symbolic_file``), whose
-goal memory takes the extra bits. Either way the product is a set of initial states ``I`` and a
-relation ``R`` over (tag, values) and (tag', values'), where the tag is the strategy state or
-memory. Every formula of the spec is turned into BDDs here, by this module's own translation
-(it shares nothing with the solver's code but the ``dd`` library), and the checks are:
+For games whose product is too large to walk state by state. The strategy is either a strategy.json
+(or a Slugs strategy read as one), whose states are numbered by extra BDD bits, or a symbolic
+strategy written by ``mtdra synth --symbolic`` (read by ``mtdra.verify.strategy_file``), whose goal
+memory takes the extra bits. Either way the product is a set of initial states ``I`` and a relation
+``R`` over (tag, values) and (tag', values'), where the tag is the strategy state or memory. Every
+formula of the spec is turned into BDDs here, by this module's own translation (it shares nothing
+with the solver's code but the ``dd`` library), and the checks are:
 
 1. init: ``I`` satisfies both init parts and meets the recorded init mode;
 2. from the states reachable from ``I`` (found breadth first, so a counterexample trace is a
@@ -35,6 +36,7 @@ from typing import Any, assert_never
 from dd import cudd
 
 from mtdra.errors import InputError
+from mtdra.resources import bdd_memory_limit
 from mtdra.spec.ast import (
     Arith,
     ArithOp,
@@ -56,10 +58,10 @@ from mtdra.spec.ast import (
     Until,
 )
 from mtdra.spec.gr1spec import GR1Part, GR1Spec, InitMode, Kind, Semantics, Variable
-from verify.evaluate import Value
-from verify.report import CheckResult, Counterexample, TraceStep, ViolationKind
-from verify.strategy_file import SYMBOLIC_FORMAT, StrategyFile, json_choice
-from verify.valuations import format_valuation, part_label
+from mtdra.verify.evaluate import Value
+from mtdra.verify.report import CheckResult, Counterexample, TraceStep, ViolationKind
+from mtdra.verify.strategy_file import SYMBOLIC_FORMAT, StrategyFile, json_choice
+from mtdra.verify.valuations import format_valuation, part_label
 
 Function = Any
 """A ``dd.cudd.Function`` (dd ships no type information)."""
@@ -107,6 +109,9 @@ class Space:
     def __init__(self, spec: GR1Spec, digits: Mapping[str, Digits], tag_bits: int,
                  tag_name: str, tag_first: bool = True) -> None:
         self.bdd = cudd.BDD()
+        limit = bdd_memory_limit()
+        if limit is not None:  # --memory-limit: CUDD's allocations fail beyond it
+            self.bdd.configure(max_memory=limit)
         self.spec = spec
         self.digits = dict(digits)
         self.tag = Digits(tuple(f"{tag_name}#{k}" for k in reversed(range(tag_bits))),
@@ -234,9 +239,10 @@ class Space:
                     case BinOp.IMPLIES:
                         return (care & ~a) | self.formula(right, a, primed)
                     case BinOp.IFF:
-                        otherwise = care & ~a
-                        return self.formula(right, a, primed) | (
-                            otherwise & ~self.formula(right, otherwise, primed))
+                        # The right side once, under all of care: translated once where a
+                        # holds and once where it does not, a chain of n <-> took 2^n steps.
+                        b = self.formula(right, care, primed)
+                        return (a & b) | (care & ~a & ~b)
                     case _:
                         assert_never(op)
             case Compare(op=op, left=left, right=right):
@@ -654,7 +660,7 @@ def check_product(product: Product) -> CheckResult:
 
 
 def check_strategy_symbolically(strategy: StrategyFile, spec: GR1Spec) -> CheckResult:
-    """The checks of ``verify.strategy_check.check_strategy_file``, done with BDDs."""
+    """The checks of ``mtdra.verify.strategy_check.check_strategy_file``, done with BDDs."""
     return check_product(product_of_strategy(strategy, spec))
 
 

@@ -2,7 +2,7 @@
 
 Enumeration order is fixed: variables in spec order, the last one changing fastest; a boolean
 takes ``False`` before ``True``, an integer its values upwards. Booleans are Python ``bool``,
-integers ``int``, as ``verify.evaluate`` expects.
+integers ``int``, as ``mtdra.verify.evaluate`` expects.
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ from collections.abc import Iterable, Sequence
 
 from mtdra.spec.ast import Expr, Side
 from mtdra.spec.gr1spec import GR1Part, GR1Spec, Variable
-from verify.evaluate import EvaluationError, Partial, Valuation, Value, compile_partial
+from mtdra.verify.evaluate import EvaluationError, Partial, Valuation, Value, compile_partial
 
 
 def domain(variable: Variable) -> tuple[Value, ...]:

@@ -15,14 +15,13 @@ from __future__ import annotations
 import argparse
 import contextlib
 import io
-import shutil
 import sys
 from pathlib import Path
 from typing import Any
 
 from mtdra.errors import InputError
-
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+from mtdra.inputs import example_path
+from mtdra.output import check_folder, write_text
 
 # The paper's Fig. 3 defender sequences (shared paper-notes).
 FIG3_DEFENDERS = {
@@ -47,18 +46,18 @@ def _call(argv: list[str], log: Path) -> int:
     buffer = io.StringIO()
     with contextlib.redirect_stdout(buffer), contextlib.redirect_stderr(buffer):
         code = main(argv)
-    log.write_text(buffer.getvalue(), encoding="utf-8")
+    write_text(log, buffer.getvalue())
     return code
 
 
 def run(args: argparse.Namespace) -> int:
-    out = Path(args.out)
-    scenarios = {name: EXAMPLES / f"{name}.yaml" for name in
+    out = check_folder(args.out)
+    scenarios = {name: example_path(f"{name}.yaml") for name in
                  ("paper_example1", "defender_may_stay")}
     for path in scenarios.values():
         if not path.is_file():
-            raise InputError(f"example scenario not found at {path} (run from a source checkout)")
-    out.mkdir(parents=True, exist_ok=True)
+            raise InputError(f"example scenario not found at {path} (the installed package "
+                             "lacks its examples: reinstall mtdra)")
     artefacts: list[tuple[str, Path]] = []
     failures: list[str] = []
 
@@ -73,7 +72,7 @@ def run(args: argparse.Namespace) -> int:
 
     for source in scenarios.values():
         copy = out / source.name
-        shutil.copyfile(source, copy)
+        write_text(copy, source.read_text(encoding="utf-8"))
         artefacts.append(("scenario", copy))
 
     spec = out / "paper_example1.gr1"

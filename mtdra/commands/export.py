@@ -10,12 +10,12 @@ imported here only when the command runs (``import mtdra`` never imports them).
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 from typing import Any
 
 from mtdra.errors import InputError
+from mtdra.readers import parse_json
 
 FORMATS = ("structuredslugs", "slugsin", "smv", "tlsf", "promela")
 
@@ -35,7 +35,7 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from exporters.registry import spec_exporters, strategy_exporters
+    from mtdra.exporters.registry import spec_exporters, strategy_exporters
 
     if Path(args.input).suffix.lower() == ".json":
         text = _strategy_export(args, strategy_exporters())
@@ -48,9 +48,9 @@ def run(args: argparse.Namespace) -> int:
                              hint=f"choose one of {', '.join(exporters)}")
         text = exporters[args.format](load_spec_or_scenario(args.input))
     if args.output:
-        from mtdra.strategy import write_output
+        from mtdra.output import write_text
 
-        write_output(args.output, text)
+        write_text(args.output, text)
     else:
         sys.stdout.write(text)
     return 0
@@ -58,16 +58,12 @@ def run(args: argparse.Namespace) -> int:
 
 def _strategy_export(args: argparse.Namespace, exporters: dict[str, Any]) -> str:
     from mtdra.spec import load_spec, parse_spec, read_source
-    from verify.strategy_file import read_spec_source, read_strategy
+    from mtdra.verify.strategy_file import read_spec_source, read_strategy
 
     if args.format not in exporters:
         raise InputError(f"--format {args.format} is for specs, not strategies",
                          hint=f"choose one of {', '.join(exporters)}")
-    try:
-        data = json.loads(read_source(args.input))
-    except json.JSONDecodeError as error:
-        raise InputError(f"not JSON: {error.msg} at line {error.lineno}, column "
-                         f"{error.colno}", filename=args.input) from None
+    data = parse_json(read_source(args.input), args.input)
     try:
         source = read_spec_source(data)
     except InputError as error:

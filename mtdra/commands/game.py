@@ -14,6 +14,7 @@ import sys
 from typing import Any
 
 from mtdra.errors import InputError
+from mtdra.readers import short
 from mtdra.scenario.matrix import caught_on, cost_matrix, minmax
 from mtdra.scenario.model import Cell, Scenario, cell_label, load_scenario
 
@@ -46,7 +47,7 @@ def parse_cell(text: str, what: str, scenario: Scenario) -> Cell:
     """A cell written ``P23``, ``2,3`` or ``[2, 3]``, inside the grid and not an obstacle."""
     match = _CELL.match(text)
     if not match:
-        raise InputError(f"{what}: {text!r} is not a cell: write P23 (row 2, column 3) or 2,3")
+        raise InputError(f"{what}: {short(text)} is not a cell: write P23 (row 2, column 3) or 2,3")
     groups = match.groups()
     cell = (int(groups[0]), int(groups[1])) if groups[0] else (int(groups[2]), int(groups[3]))
     if not scenario.inside(cell):

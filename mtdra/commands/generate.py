@@ -6,11 +6,11 @@ import argparse
 import sys
 from typing import Any
 
+from mtdra.output import write_text
 from mtdra.scenario.generate import generate, generate_literal
 from mtdra.scenario.insights import explain
 from mtdra.scenario.model import load_scenario
 from mtdra.spec import check_text
-from mtdra.strategy import write_output
 
 
 def register(subparsers: Any) -> None:
@@ -38,7 +38,7 @@ def run(args: argparse.Namespace) -> int:
     # The generated text must pass our own checker; a failure here is a bug, not user error.
     check_text(text, f"<generated from {args.scenario}>")
     if args.output:
-        write_output(args.output, text)
+        write_text(args.output, text)
     else:
         sys.stdout.write(text)
     if args.explain:

@@ -22,7 +22,7 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from exporters.registry import importers
+    from mtdra.exporters.registry import importers
     from mtdra.spec import read_source
 
     readers = importers()
@@ -32,9 +32,9 @@ def run(args: argparse.Namespace) -> int:
                          hint=f"expected one of {', '.join(readers)}")
     text = readers[suffix](read_source(args.input), args.input)
     if args.output:
-        from mtdra.strategy import write_output
+        from mtdra.output import write_text
 
-        write_output(args.output, text)
+        write_text(args.output, text)
     else:
         sys.stdout.write(text)
     return 0

@@ -7,12 +7,12 @@ writes the figures into ``-o DIR`` (default: the run's folder). Exit 0, or 2 on 
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 from typing import Any
 
 from mtdra.errors import InputError
+from mtdra.readers import parse_json
 
 
 def register(subparsers: Any) -> None:
@@ -29,6 +29,7 @@ def register(subparsers: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from mtdra.hybrid.run import load_run, scenario_from_dict
+    from mtdra.output import check_folder
     from mtdra.plot import render
 
     saved = load_run(args.run_dir)
@@ -37,11 +38,11 @@ def run(args: argparse.Namespace) -> int:
     strategy = None
     if strategy_path.is_file():
         try:
-            strategy = json.loads(strategy_path.read_text(encoding="utf-8"))
-        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
+            text = strategy_path.read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as error:
             raise InputError(f"cannot read {strategy_path}: {error}") from None
-    out = Path(args.output) if args.output else Path(args.run_dir)
-    out.mkdir(parents=True, exist_ok=True)
+        strategy = parse_json(text, str(strategy_path))
+    out = check_folder(args.output if args.output else args.run_dir)
     files = render(saved, strategy, scenario, out, gif=not args.no_gif,
                    frames_per_step=args.frames_per_step)
     sys.stdout.write("wrote: " + ", ".join(str(p) for p in files) + "\n")

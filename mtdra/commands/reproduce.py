@@ -20,8 +20,9 @@ from typing import Any
 
 import numpy as np
 
-import mtdra
 from mtdra.errors import InputError
+from mtdra.inputs import example_path
+from mtdra.output import write_text
 from mtdra.scenario.matrix import (
     FloatArray,
     cell_centre,
@@ -41,10 +42,9 @@ from mtdra.scenario.study import (
     strategy_data,
 )
 from mtdra.spec.gr1spec import Semantics
-from mtdra.strategy import write_output
 
 DEFAULT_OUTPUT = Path("docs") / "reproduction.md"
-EXAMPLE1 = Path(mtdra.__file__).resolve().parent.parent / "examples" / "paper_example1.yaml"
+EXAMPLE1 = example_path("paper_example1.yaml")
 
 # --- Data printed in the paper (Section III.C, "Example 2", and the min-max line after Eq. 20).
 # "the defender and the attacker are at P61 and P11, respectively, and the attacker aims to visit
@@ -83,7 +83,7 @@ def run(args: argparse.Namespace) -> int:
     if not folder.is_dir():
         raise InputError(f"cannot write the file: no folder {folder}",
                          filename=str(args.output))
-    write_output(args.output, render())
+    write_text(args.output, render())
     return 0
 
 
@@ -101,7 +101,8 @@ def render() -> str:
 def example1() -> Scenario:
     """The paper's Example 1 as the repository's ``examples/paper_example1.yaml``."""
     if not EXAMPLE1.is_file():
-        raise InputError(f"cannot find {EXAMPLE1}: run mtdra reproduce from a checkout")
+        raise InputError(f"cannot find {EXAMPLE1}: the installed package lacks its examples "
+                         "(reinstall mtdra)")
     return load_scenario(EXAMPLE1)
 
 
@@ -439,8 +440,8 @@ def section_literal() -> str:
     from mtdra.gr1 import synthesize
     from mtdra.scenario.generate import generate_literal
     from mtdra.spec import parse_spec
-    from verify.objective import check_objective
-    from verify.strategy_check import check_strategy
+    from mtdra.verify.objective import check_objective
+    from mtdra.verify.strategy_check import check_strategy
 
     scenario = example1()
     text = generate_literal(scenario)

@@ -5,7 +5,7 @@ first with the independent verifier; one that fails is refused (exit 1, with the
 counterexample). Given a scenario, it is synthesized on the fly; when it is unrealizable the
 defenders play the counterstrategy (``--defender counter`` or ``counter:FILE``) against an
 attacker that heads for its targets. The discrete run is turned into motion by the hybrid
-controller (mtdra.hybrid), checked by the independent run checker (verify.run_check), and
+controller (mtdra.hybrid), checked by the independent run checker (mtdra.verify.run_check), and
 written to the output folder: ``run.json``, ``trajectory.csv``, ``strategy.json`` (or
 ``counterstrategy.json``), the figures and ``run.gif``.
 
@@ -23,6 +23,7 @@ from pathlib import Path
 from typing import Any
 
 from mtdra.errors import InputError
+from mtdra.readers import parse_json
 
 EXIT_OK = 0
 EXIT_NEGATIVE = 1
@@ -84,18 +85,17 @@ def run(args: argparse.Namespace) -> int:
     from mtdra.hybrid.geometry import Grid
     from mtdra.hybrid.run import dump_json, load_run, run_dict, samples_csv
     from mtdra.inputs import is_scenario
+    from mtdra.output import check_folder, write_text
     from mtdra.plot import render
     from mtdra.scenario.model import cell_label, load_scenario
-    from mtdra.strategy import write_text_atomic
-    from verify.cli import verify_file
-    from verify.run_check import check_run_dir
+    from mtdra.verify.cli import verify_file
+    from mtdra.verify.run_check import check_run_dir
 
     if args.steps < 1:
         raise InputError("--steps must be at least 1")
     if not (0 < args.theta < 90):
         raise InputError("--theta must lie strictly between 0 and 90 degrees")
-    out = Path(args.output)
-    out.mkdir(parents=True, exist_ok=True)
+    out = check_folder(args.output)
     say = sys.stdout.write
     strategy: dict[str, Any] | None
     if is_scenario(args.input):
@@ -113,8 +113,11 @@ def run(args: argparse.Namespace) -> int:
             text = Path(args.input).read_text(encoding="utf-8")
         except (OSError, UnicodeDecodeError) as error:
             raise InputError(f"cannot read {args.input}: {error}") from None
-        strategy = json.loads(text)
-        write_text_atomic(out / "strategy.json", text)
+        strategy = parse_json(text, args.input)
+        if not isinstance(strategy, dict):
+            raise InputError("not a strategy file: expected a JSON object",
+                             filename=args.input)
+        write_text(out / "strategy.json", text)
         source = {"kind": "strategy", "file": args.input, "scenario": args.scenario}
     if strategy is not None:
         result = verify_file(out / "strategy.json")
@@ -136,7 +139,7 @@ def run(args: argparse.Namespace) -> int:
             from mtdra.gr1 import counterstrategy
 
             counter_text = counterstrategy(solution).to_json()
-            write_text_atomic(out / "counterstrategy.json", counter_text)
+            write_text(out / "counterstrategy.json", counter_text)
             counter = CounterDefender.from_data("counterstrategy.json", json.loads(counter_text))
         else:
             chosen = parse_defender(defender_text, scenario)
@@ -157,8 +160,8 @@ def run(args: argparse.Namespace) -> int:
     paths = [(name, discrete.path(k), scenario.vmax) for k, name in enumerate(names)]
     hybrid = simulate_paths(grid, paths, options)
     samples = sample(hybrid, args.samples_per_step)
-    write_text_atomic(out / "trajectory.csv", samples_csv(samples))
-    write_text_atomic(out / "run.json",
+    write_text(out / "trajectory.csv", samples_csv(samples))
+    write_text(out / "run.json",
                       dump_json(run_dict(scenario, discrete, hybrid, samples, source,
                                          description)))
     check = check_run_dir(out)

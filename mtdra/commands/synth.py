@@ -1,7 +1,9 @@
 """``mtdra synth SPEC``: solve a GR(1) specification and write its strategy.
 
-Exit codes: 0 realizable, 1 unrealizable, 2 bad input. ``-o FILE`` is written (atomically)
-only when the spec is realizable; ``--counterstrategy FILE`` only when it is not.
+Exit codes: 0 realizable, 1 unrealizable, 2 bad input or I/O, 3 an internal error or an
+exhausted ``--time-limit`` / ``--memory-limit``. Every output path is checked before the solve
+(``mtdra.output.check_file``). ``-o FILE`` is written (atomically) only when the spec is
+realizable; ``--counterstrategy FILE`` only when it is not.
 """
 
 from __future__ import annotations
@@ -12,6 +14,8 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, TextIO
 
 from mtdra.errors import InputError
+from mtdra.output import check_file, write_text
+from mtdra.resources import Progress, add_limit_options, limits
 from mtdra.spec.gr1spec import GR1Spec, InitMode, Semantics
 
 if TYPE_CHECKING:
@@ -36,6 +40,7 @@ class SynthOptions:
     counterstrategy: str | None = None
     verbose: bool = False
     exclusive: bool = True
+    progress: bool | None = None
 
 
 def register(subparsers: Any) -> None:
@@ -76,15 +81,29 @@ def register(subparsers: Any) -> None:
                              "cell) as written, instead of as one integer each")
     parser.add_argument("-v", "--verbose", action="store_true",
                         help="also print BDD sizes of every part and the losing play")
+    parser.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                        help="report the fixpoint's iterations on stderr (default: for a solve "
+                             "longer than a few seconds, when stderr is a terminal)")
+    add_limit_options(parser)
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from mtdra.inputs import default_semantics, load_spec_or_scenario
-    from mtdra.symbolic.manager import load_dd
+    with limits(args.time_limit, args.memory_limit):
+        return _run(args)
 
-    # Loaded before the input is read, while the program is starting up (mtdra.process).
-    load_dd()
+
+def _run(args: argparse.Namespace) -> int:
+    from mtdra.inputs import default_semantics, load_spec_or_scenario
+
+    outputs = [args.output, args.counterstrategy, args.symbolic]
+    if args.symbolic is not None:
+        outputs.append(args.symbolic + ".vars.json")
+    given = [path for path in outputs if path is not None]
+    if len(set(given)) < len(given):
+        raise InputError("two outputs name the same file (-o, --counterstrategy, --symbolic)")
+    for path in given:
+        check_file(path, inputs=[args.spec])
     spec = load_spec_or_scenario(args.spec)
     options = SynthOptions(
         semantics=(Semantics(args.semantics) if args.semantics is not None
@@ -98,14 +117,9 @@ def run(args: argparse.Namespace) -> int:
         counterstrategy=args.counterstrategy,
         verbose=args.verbose,
         exclusive=args.exclusive,
+        progress=True if args.verbose and args.progress is None else args.progress,
     )
     return synth(spec, options, sys.stdout)
-
-
-def _progress_line(text: str) -> None:
-    """Progress of a long solve, on standard error so that standard output stays the report."""
-    sys.stderr.write(f"progress: {text}\n")
-    sys.stderr.flush()
 
 
 def synth(spec: GR1Spec, options: SynthOptions, out: TextIO) -> int:
@@ -118,6 +132,7 @@ def synth(spec: GR1Spec, options: SynthOptions, out: TextIO) -> int:
 
     if options.output is not None and options.output == options.counterstrategy:
         raise InputError("-o and --counterstrategy name the same file")
+    progress = Progress("mtdra", options.progress)
     # Groups of exclusive booleans are solved as one integer each, and the strategy (explicit,
     # symbolic or the counterstrategy) is written back in the spec's own variables.
     started = time.perf_counter()
@@ -126,7 +141,7 @@ def synth(spec: GR1Spec, options: SynthOptions, out: TextIO) -> int:
     solution = solve(compress(spec, groups) if groups else spec, options.semantics,
                      options.init, options.backend, options.reorder,
                      early_stop=options.counterstrategy is None, order=options.order,
-                     progress=_progress_line if options.verbose else None)
+                     progress=progress.report if progress.enabled else None)
     stats = solution.stats
     env_bits = sum(v.bits for v in spec.env_vars)
     sys_bits = sum(v.bits for v in spec.sys_vars)
@@ -180,16 +195,13 @@ def synth(spec: GR1Spec, options: SynthOptions, out: TextIO) -> int:
             out.write(f"symbolic strategy -> {files[0]}, {files[1]}\n")
     elif options.counterstrategy is not None:
         started = time.perf_counter()
-        from pathlib import Path
-
         from mtdra.gr1.counter import counterstrategy
         from mtdra.gr1.exclusive import expand_counterstrategy
-        from mtdra.strategy import write_text_atomic
 
         counter = counterstrategy(solution)
         if groups:
             counter = expand_counterstrategy(counter, spec, groups)
-        write_text_atomic(Path(options.counterstrategy), counter.to_json())
+        write_text(options.counterstrategy, counter.to_json())
         seconds["counterstrategy"] = time.perf_counter() - started
         out.write(f"counterstrategy: {len(counter.steps)} states -> "
                   f"{options.counterstrategy}\n")

@@ -22,7 +22,6 @@ from __future__ import annotations
 import os
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 import numpy.typing as npt
@@ -37,6 +36,7 @@ from mtdra.gr1.extraction import (
     node_lists,
 )
 from mtdra.gr1.solver import Solution
+from mtdra.output import write_chunks
 from mtdra.strategy import (
     ExplicitStrategy,
     StrategyState,
@@ -44,7 +44,6 @@ from mtdra.strategy import (
     item_blocks,
     item_templates,
     json_chunks,
-    write_chunks_atomic,
 )
 from mtdra.symbolic import Manager, Node, Valuation
 
@@ -115,7 +114,7 @@ class StrategyTable:
 
     def write(self, path: str | os.PathLike[str]) -> None:
         """Write the strategy file to ``path`` atomically, a piece at a time."""
-        write_chunks_atomic(Path(path), self.json_chunks())
+        write_chunks(path, self.json_chunks())
 
 
 def _typed(row: list[int], flags: list[bool]) -> tuple[bool | int, ...]:

@@ -175,7 +175,8 @@ def solve(
     current z (z only shrinks, so it would fail for W too); such a Solution is not ``complete``.
     ``warm_start`` reuses the x fixpoints of the previous z iteration (see ``_x_fixpoint``).
     ``order`` names the BDD variable order (``mtdra.symbolic.variable_order``).
-    ``progress``, if given, is called with a one-line report after each z iteration.
+    ``progress``, if given, is called with a one-line report at each y iteration and after
+    each z iteration (the caller throttles it).
     Raises ``SpecError`` (Moore with ρs reading x') and ``InputError`` (unknown backend).
     """
     if semantics is Semantics.MOORE:
@@ -183,7 +184,7 @@ def solve(
     started = time.perf_counter()
     game = build_game(spec, backend, reorder, order)
     built = time.perf_counter()
-    solver = _Fixpoint(game, Cpre(game, semantics), warm_start)
+    solver = _Fixpoint(game, Cpre(game, semantics), warm_start, progress)
     stopped_early = False
     z = game.domain
     while True:
@@ -219,10 +220,12 @@ def solve(
 class _Fixpoint:
     """The nested fixpoint; ``z_step`` computes one iteration of the outer νz."""
 
-    def __init__(self, game: SymbolicGame, cpre: Cpre, warm_start: bool) -> None:
+    def __init__(self, game: SymbolicGame, cpre: Cpre, warm_start: bool,
+                 progress: Callable[[str], None] | None = None) -> None:
         self.game = game
         self.cpre = cpre
         self.warm_start = warm_start
+        self.progress = progress
         self.z_iterations = self.y_iterations = self.x_iterations = 0
         self.y: tuple[tuple[Node, ...], ...] = ()
         self.x: tuple[tuple[tuple[Node, ...], ...], ...] = ()
@@ -250,6 +253,10 @@ class _Fixpoint:
             reach = self.cpre.inner(toward_goal)
             while True:
                 self.y_iterations += 1
+                if self.progress is not None:
+                    self.progress(f"z iteration {self.z_iterations}, goal {j + 1} of "
+                                  f"{len(game.sys_goals)}: y {self.y_iterations}, "
+                                  f"x {self.x_iterations}")
                 new_y = m.false
                 xs: list[Node] = []
                 for i, env_goal in enumerate(game.env_goals):

@@ -22,8 +22,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from mtdra.gr1.solver import Solution
+from mtdra.output import write_text
 from mtdra.spec.gr1spec import GR1Spec, Semantics
-from mtdra.strategy import write_text_atomic
 from mtdra.symbolic import Manager, Node
 from mtdra.symbolic.encoding import PRIME
 
@@ -215,9 +215,9 @@ def dump_symbolic(solution: Solution, path: str | Path, spec: GR1Spec | None = N
         "goals": len(relations),
         "spec": {"name": written.name, "filename": written.filename, "text": written.source},
     }
-    write_text_atomic(target, text)
+    write_text(target, text)
     meta_path = target.with_name(target.name + ".vars.json")
-    write_text_atomic(meta_path, json.dumps(meta, indent=1) + "\n")
+    write_text(meta_path, json.dumps(meta, indent=1) + "\n")
     return target, meta_path
 
 

@@ -9,7 +9,7 @@ automaton with its synchronized schedule, defender behaviours and the closed loo
 * :mod:`mtdra.hybrid.defenders`, :mod:`mtdra.hybrid.closed_loop`: who moves where, step by step;
 * :mod:`mtdra.hybrid.run`: ``run.json`` and ``trajectory.csv``.
 
-The independent run checker is ``verify.run_check``; it does not import this package.
+The independent run checker is ``mtdra.verify.run_check``; it does not import this package.
 """
 
 from mtdra.hybrid.automaton import (

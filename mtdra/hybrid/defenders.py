@@ -16,7 +16,6 @@ Every behaviour is a pure function of what it sees (the random one seeds a gener
 
 from __future__ import annotations
 
-import json
 import random
 import re
 from collections import deque
@@ -27,6 +26,7 @@ from typing import Any, Protocol
 
 from mtdra.errors import InputError
 from mtdra.hybrid.decode import Position
+from mtdra.readers import parse_json
 from mtdra.scenario.model import Cell, Scenario, cell_label
 
 _CELL = re.compile(r"^P(\d)(\d)$|^\[?(\d+),(\d+)\]?$")
@@ -152,9 +152,10 @@ class CounterDefender:
     @staticmethod
     def load(path: str | Path) -> CounterDefender:
         try:
-            data = json.loads(Path(path).read_text(encoding="utf-8"))
-        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
+            text = Path(path).read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as error:
             raise InputError(f"cannot read the counterstrategy {path}: {error}") from None
+        data = parse_json(text, str(path))
         return CounterDefender.from_data(str(path), data)
 
     @staticmethod

@@ -22,6 +22,7 @@ from typing import Any
 from mtdra.errors import InputError
 from mtdra.hybrid.automaton import HybridRun, Samples
 from mtdra.hybrid.closed_loop import DiscreteRun
+from mtdra.readers import parse_json
 from mtdra.scenario.model import Cell, Scenario, cell_label
 
 FORMAT = "mtdra-run"
@@ -121,9 +122,10 @@ def load_run(directory: str | Path) -> SavedRun:
     """Read ``run.json`` and its CSV from ``directory``; InputError if they are not there."""
     folder = Path(directory)
     try:
-        data = json.loads((folder / "run.json").read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
+        text = (folder / "run.json").read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as error:
         raise InputError(f"{folder}: cannot read run.json: {error}") from None
+    data = parse_json(text, str(folder / "run.json"))
     if not isinstance(data, dict) or data.get("format") != FORMAT or data.get("version") != VERSION:
         raise InputError(f"{folder}/run.json: not an {FORMAT} version {VERSION} file")
     csv_path = folder / str(data["samples"]["file"])

@@ -12,11 +12,11 @@ from pathlib import Path
 from typing import Any
 
 from mtdra.hybrid.run import SavedRun
+from mtdra.output import write_text
 from mtdra.plot.animate import animation
 from mtdra.plot.automaton import figure2, strategy_dot
 from mtdra.plot.figures import figure1, figure3
 from mtdra.scenario.model import Scenario
-from mtdra.strategy import write_text_atomic
 
 __all__ = ["animation", "figure1", "figure2", "figure3", "render", "strategy_dot"]
 
@@ -28,7 +28,7 @@ def render(run: SavedRun, strategy: Mapping[str, Any] | None, scenario: Scenario
     if strategy is not None:
         written.append(figure2(strategy, scenario, folder / "fig2_automaton.png"))
         dot = folder / "strategy.dot"
-        write_text_atomic(dot, strategy_dot(strategy, scenario))
+        write_text(dot, strategy_dot(strategy, scenario))
         written.append(dot)
     written.append(figure3(run, folder / "fig3_trajectories.png"))
     if gif:

@@ -8,6 +8,7 @@ that row 1 is at the top.
 
 from __future__ import annotations
 
+import io
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -17,6 +18,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.patches import Rectangle
 
+from mtdra.output import write_bytes
 from mtdra.scenario.model import Cell, cell_label
 
 DPI = 100
@@ -78,6 +80,9 @@ def draw_grid(ax: Axes, scenario: Mapping[str, Any], *, labels: bool = True,
 
 
 def save_png(fig: Figure, path: Path, dpi: int = DPI) -> Path:
-    """Write ``fig`` as a PNG with stable bytes (fixed dpi, no Software metadata)."""
-    fig.savefig(path, dpi=dpi, format="png", metadata={"Software": None})
+    """Write ``fig`` as a PNG with stable bytes (fixed dpi, no Software metadata), atomically
+    (``mtdra.output``)."""
+    image = io.BytesIO()
+    fig.savefig(image, dpi=dpi, format="png", metadata={"Software": None})
+    write_bytes(path, [image.getvalue()])
     return path

@@ -12,11 +12,10 @@ import re
 from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
-import yaml
-
-from mtdra.errors import InputError, Span
+from mtdra.errors import InputError
+from mtdra.readers import parse_yaml, short
 from mtdra.spec.gr1spec import Semantics
 
 Cell = tuple[int, int]
@@ -105,16 +104,11 @@ def load_scenario(path: str | Path) -> Scenario:
 
 
 def parse_scenario(text: str, filename: str = "<scenario>") -> Scenario:
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as error:
-        mark = getattr(error, "problem_mark", None)
-        span = None if mark is None else Span(mark.line + 1, mark.column + 1, mark.line + 1,
-                                              mark.column + 2)
-        problem = getattr(error, "problem", None) or str(error)
-        raise InputError(f"not valid YAML: {problem}", span, filename=filename,
-                         source=text) from None
+    data = parse_yaml(text, filename)
     return _Reader(filename).scenario(data)
+
+
+_Choice = TypeVar("_Choice", bound=Enum)
 
 
 class _Reader:
@@ -123,6 +117,14 @@ class _Reader:
 
     def fail(self, path: str, message: str) -> InputError:
         return InputError(f"{path}: {message}", filename=self.filename)
+
+    def choice(self, value: Any, kind: type[_Choice], path: str) -> _Choice:
+        """The member of the enum ``kind`` whose value is the text ``value``. (The enum's own
+        lookup is not used on bad input: its message holds the value's full repr.)"""
+        names = [member.value for member in kind]
+        if not isinstance(value, str) or value not in names:
+            raise self.fail(path, f"{short(value)} is not one of {', '.join(names)}")
+        return kind(value)
 
     def mapping(self, value: Any, path: str, allowed: set[str]) -> dict[str, Any]:
         if not isinstance(value, dict):
@@ -157,7 +159,7 @@ class _Reader:
         if isinstance(value, str):
             match = _CELL_TEXT.match(value.strip())
             if not match:
-                raise self.fail(path, f"{value!r} is not a cell: write P23 (row 2, column 3) "
+                raise self.fail(path, f"{short(value)} is not a cell: write P23 (row 2, column 3) "
                                       "or [2, 3]")
             cell = (int(match.group(1)), int(match.group(2)))
         elif isinstance(value, list) and len(value) == 2 and all(
@@ -225,15 +227,11 @@ class _Reader:
             defenders.append(cell)
 
         rules_raw = self.mapping(top.get("rules", {}) or {}, "rules", _RULE_KEYS)
-        capture_text = rules_raw.get("capture", "same_cell")
-        try:
-            capture = Capture(capture_text)
-        except ValueError:
-            raise self.fail("rules.capture", f"{capture_text!r} is not one of same_cell, swap, "
-                                             "adjacent") from None
+        capture = self.choice(rules_raw.get("capture", "same_cell"), Capture, "rules.capture")
         neighbourhood = rules_raw.get("neighbourhood", 4)
         if neighbourhood not in (4, 8) or isinstance(neighbourhood, bool):
-            raise self.fail("rules.neighbourhood", f"expected 4 or 8, found {neighbourhood!r}")
+            raise self.fail("rules.neighbourhood",
+                            f"expected 4 or 8, found {short(neighbourhood)}")
         rules = Rules(
             self.boolean(rules_raw.get("defender_may_stay", False), "rules.defender_may_stay"),
             self.boolean(rules_raw.get("attacker_may_stay", False), "rules.attacker_may_stay"),
@@ -249,11 +247,7 @@ class _Reader:
                 self.number(opt.get("alpha", 1.0), "optimal_rules.alpha", positive=False),
                 self.number(opt.get("beta", 5.0), "optimal_rules.beta", positive=False))
 
-        semantics_text = top.get("semantics", "mealy")
-        try:
-            semantics = Semantics(semantics_text)
-        except ValueError:
-            raise self.fail("semantics", f"{semantics_text!r} is not one of mealy, moore") from None
+        semantics = self.choice(top.get("semantics", "mealy"), Semantics, "semantics")
         vmax = self.number(top.get("vmax", 1.0), "vmax")
         return Scenario(name, rows, cols, tuple(targets), attacker, tuple(defenders), obstacles,
                         rules, optimal, semantics, width, height, vmax)
@@ -265,9 +259,9 @@ def _kind(value: Any) -> str:
     if isinstance(value, bool):
         return f"the boolean {str(value).lower()}"
     if isinstance(value, int | float):
-        return f"the number {value}"
+        return f"the number {short(value)}"
     if isinstance(value, str):
-        return f"the text {value!r}"
+        return f"the text {short(value)}"
     if isinstance(value, list):
         return "a list"
     if isinstance(value, dict):

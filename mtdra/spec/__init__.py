@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING
 from mtdra.errors import InputError, SpecError
 from mtdra.spec.check import Checked, check_spec
 from mtdra.spec.gr1spec import GR1Part, GR1Spec, InitMode, Kind, Semantics, Variable
-from mtdra.spec.parser import parse_text
+from mtdra.spec.parser import DEPTH_HINT, MAX_DEPTH, parse_text, too_deep
 from mtdra.spec.printer import print_expr, print_spec
 
 if TYPE_CHECKING:
@@ -25,8 +25,16 @@ __all__ = [
 
 
 def check_text(text: str, filename: str | None = None) -> Checked:
-    """Parse and check; the result also lists the rewrites the checker made."""
-    return check_spec(parse_text(text, filename), text, filename)
+    """Parse and check; the result also lists the rewrites the checker made. A part whose
+    formula, once its defines are expanded, nests deeper than the parser's ``MAX_DEPTH`` is
+    an error too: the stages after the checker recurse on formulas."""
+    checked = check_spec(parse_text(text, filename), text, filename)
+    for part in checked.spec.parts:
+        if too_deep(part.formula) is not None:
+            raise SpecError(f"with its defines expanded, this part nests more than {MAX_DEPTH} "
+                            "operators deep", part.span, filename=filename, source=text,
+                            hint=DEPTH_HINT)
+    return checked
 
 
 def parse_spec(text: str, filename: str | None = None) -> GR1Spec:

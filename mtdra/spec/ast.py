@@ -240,12 +240,19 @@ class BoolType:
     span: Span | None = field(default=None, compare=False, repr=False)
 
 
+Bound = int | Expr
+"""A bound of an integer type or an array dimension, as written. A bound written as an integer
+literal (``3``, ``-1``, also ``(3)``) is that ``int``, never an ``IntConst``; any other bound is
+the expression (``N``, ``N - 1``), which the checker evaluates to an integer. Keeping literals
+as ``int`` gives each bound one surface tree, so that printing and parsing are inverse."""
+
+
 @dataclass(frozen=True, slots=True)
 class IntType:
     """The type ``lo..hi``."""
 
-    lo: int
-    hi: int
+    lo: Bound
+    hi: Bound
     span: Span | None = field(default=None, compare=False, repr=False)
 
 
@@ -256,8 +263,8 @@ VarType = BoolType | IntType
 class Dim:
     """One array dimension ``[lo..hi]``."""
 
-    lo: int
-    hi: int
+    lo: Bound
+    hi: Bound
     span: Span | None = field(default=None, compare=False, repr=False)
 
 

@@ -1,10 +1,10 @@
 """Surface AST → checked ``GR1Spec``.
 
 Checks, each reported as ``SpecError`` with the position of the offending text: duplicate
-names, empty ranges, ``define`` cycles, undeclared names (with a did-you-mean), type errors
-(boolean against integer), literals outside a variable's domain, nested ``next``, and the
-GR(1) shape of every part. Then each assume/guarantee is split at its top-level ``&`` and each
-conjunct classified:
+names, bounds of declarations that are not constant integers, empty ranges, ``define`` cycles,
+undeclared names (with a did-you-mean), type errors (boolean against integer), literals outside
+a variable's domain, nested ``next``, and the GR(1) shape of every part. Then each
+assume/guarantee is split at its top-level ``&`` and each conjunct classified:
 
 * init — no temporal operator and no next;
 * safety — ``G φ`` with φ free of temporal operators (next allowed, not nested);
@@ -32,6 +32,9 @@ from mtdra.spec import ast
 from mtdra.spec.expand import ArrayInfo, Expander, balanced_and, element_name
 from mtdra.spec.gr1spec import GR1Part, GR1Spec, Kind, Variable
 from mtdra.spec.parser import NESTED_TOO_DEEPLY
+
+BOUND_RULE = ("a bound may use integer literals, '+', '-', parentheses and defines of constant "
+              "integers written above the declaration")
 
 ALLOWED_FORMS = ("allowed forms: an init formula (no temporal operator), G φ, G F φ, and for "
                  "guarantees F(p1 & F(p2 & ... F pn)); φ may use next, not nested")
@@ -68,8 +71,19 @@ class _Checker:
         self.declared_at: dict[str, Span | None] = {}
         self.rewrites: list[str] = []
         self.types: dict[int, tuple[ast.Expr, bool]] = {}
+        # Every define (the first of a name) and every declared name in the file, wherever it
+        # stands: they say why a bound may not read a name (see ``bound_error``).
+        self.all_defines: dict[str, ast.Define] = {}
+        self.all_variables: set[str] = set()
+        self.define_values: dict[str, int] = {}  # defines evaluated for bounds
+        self.evaluating: set[str] = set()  # defines whose value for a bound is being computed
 
     def run(self) -> Checked:
+        for stmt in self.tree.statements:
+            if isinstance(stmt, ast.Define):
+                self.all_defines.setdefault(stmt.name, stmt)
+            elif isinstance(stmt, ast.VarDecl):
+                self.all_variables.update(d.name for d in stmt.names)
         for stmt in self.tree.statements:
             match stmt:
                 case ast.VarDecl():
@@ -106,27 +120,115 @@ class _Checker:
         self.declared_at[name] = span
 
     def declare(self, decl: ast.VarDecl) -> None:
+        """Declare the variables of ``decl``. Called in the order of the statements, so that
+        ``self.defines`` holds the defines above ``decl``: the only ones its bounds may read."""
         match decl.type:
             case None | ast.BoolType():
                 is_bool, lo, hi = True, 0, 1
-            case ast.IntType(lo=lo, hi=hi):
+            case ast.IntType():
                 is_bool = False
+                lo, hi = self.bound(decl.type.lo), self.bound(decl.type.hi)
                 if lo > hi:
                     raise SpecError(f"empty range {lo}..{hi}", decl.type.span)
             case _:
                 assert_never(decl.type)
         for d in decl.names:
             self.claim(d.name, d.span)
+            dims: list[tuple[int, int]] = []
             for dim in d.dims:
-                if dim.lo > dim.hi:
-                    raise SpecError(f"empty array dimension {dim.lo}..{dim.hi}", dim.span)
-            if d.dims:
-                self.arrays[d.name] = ArrayInfo(d.dims, is_bool)
-            for indices in _index_tuples(d.dims):
+                dim_lo, dim_hi = self.bound(dim.lo), self.bound(dim.hi)
+                if dim_lo > dim_hi:
+                    raise SpecError(f"empty array dimension {dim_lo}..{dim_hi}", dim.span)
+                dims.append((dim_lo, dim_hi))
+            if dims:
+                self.arrays[d.name] = ArrayInfo(tuple(dims), is_bool)
+            for indices in _index_tuples(tuple(dims)):
                 name = element_name(d.name, indices)
                 self.scalars[name] = is_bool
                 self.variables.append(Variable(name, decl.owner, lo, hi, is_bool))
                 self.owner_of[name] = decl.owner
+
+    # -- bounds of declarations ----------------------------------------------------------------
+
+    def bound(self, bound: ast.Bound) -> int:
+        """The value of a bound of an integer type or an array dimension. A bound is a constant
+        integer term: literals, ``+``, ``-`` and defines above the declaration whose bodies are
+        such terms in turn. Any other bound is a ``SpecError`` located in the bound."""
+        if isinstance(bound, int):
+            return bound
+        return self.bound_value(bound, None, None)
+
+    def bound_value(self, e: ast.Expr, via: ast.Name | None, within: str | None) -> int:
+        """The value of ``e``, a bound or a part of one. ``via`` is the define's name written
+        in the bound through which the evaluation reached ``e`` (None in the bound itself), and
+        ``within`` the define whose body holds ``e``: an error inside a define's body is
+        reported at ``via``, in the declaration that failed, and names the cause."""
+        match e:
+            case ast.IntConst(value=value):
+                return value
+            case ast.Arith(op=op, left=left, right=right):
+                a = self.bound_value(left, via, within)
+                b = self.bound_value(right, via, within)
+                return a + b if op is ast.ArithOp.ADD else a - b
+            case ast.Name(name=name) if name in self.defines:
+                return self.define_value(e, via)
+            case _:
+                raise self.bound_error(e, via, within)
+
+    def define_value(self, use: ast.Name, via: ast.Name | None) -> int:
+        """The value of the define ``use`` names, computed once. Its body may read only
+        defines above the declaration too; one that reads itself is the cycle error that
+        ``check_define_cycles`` would report later."""
+        name = use.name
+        value = self.define_values.get(name)
+        if value is None:
+            if name in self.evaluating:
+                self.check_define_cycles()
+                raise AssertionError(f"define '{name}' reads itself but forms no cycle")
+            self.evaluating.add(name)
+            try:
+                value = self.bound_value(self.defines[name].body,
+                                         use if via is None else via, name)
+            finally:
+                self.evaluating.discard(name)
+            self.define_values[name] = value
+        return value
+
+    def bound_error(self, e: ast.Expr, via: ast.Name | None, within: str | None) -> SpecError:
+        """The error for ``e``, which is not a constant integer term, met while evaluating a
+        bound (``via`` and ``within`` as in ``bound_value``)."""
+        top: str  # the message when ``e`` stands in the bound itself
+        inner: str  # the cause when ``e`` stands in the body of a define the bound reads
+        if isinstance(e, ast.Name):
+            name = e.name
+            later = self.all_defines.get(name)
+            if later is not None:
+                where = f" on line {later.span.line}" if later.span is not None else ""
+                top = f"define '{name}' is used before its definition{where}"
+                inner = f"it reads define '{name}', defined below the declaration{where}"
+            elif name in self.all_variables:
+                top = f"'{name}' is a variable, not a constant"
+                inner = f"it reads variable '{name}'"
+            else:
+                import difflib  # only for this error message
+
+                known = sorted({*self.all_defines, *self.all_variables})
+                close = difflib.get_close_matches(name, known, n=1)
+                top = f"undeclared name '{name}'"
+                if close:
+                    top += f" (did you mean '{close[0]}'?)"
+                inner = f"it reads undeclared name '{name}'"
+        else:
+            what = _not_an_integer(e)
+            top = f"expected a constant integer, found {what}"
+            is_body = within is not None and e is self.defines[within].body
+            inner = f"it is {what}" if is_body else f"it contains {what}"
+        if via is None:
+            return SpecError(top, e.span, hint=BOUND_RULE)
+        if within is not None and within != via.name:
+            inner += f" (in the definition of '{within}')"
+        return SpecError(f"define '{via.name}' is not a constant integer: {inner}", via.span,
+                         hint=BOUND_RULE)
 
     def check_define_cycles(self) -> None:
         state: dict[str, int] = {}  # 1 = on the current path, 2 = done
@@ -392,12 +494,26 @@ def _a(is_bool: bool) -> str:
     return "a boolean" if is_bool else "an integer"
 
 
-def _index_tuples(dims: tuple[ast.Dim, ...]) -> Iterator[tuple[int, ...]]:
+def _not_an_integer(e: ast.Expr) -> str:
+    """What ``e`` is, for the error of a bound that is not an integer term."""
+    match e:
+        case ast.Index():
+            return "an array element"
+        case ast.Next():
+            return "a next value"
+        case ast.Tuple():
+            return "a tuple"
+        case _:
+            return "a boolean"
+
+
+def _index_tuples(dims: tuple[tuple[int, int], ...]) -> Iterator[tuple[int, ...]]:
+    """Every index tuple of an array with dimensions ``(lo, hi)``, the last varying fastest."""
     if not dims:
         yield ()
         return
-    head, *rest = dims
-    for i in range(head.lo, head.hi + 1):
+    (lo, hi), *rest = dims
+    for i in range(lo, hi + 1):
         for tail in _index_tuples(tuple(rest)):
             yield (i, *tail)
 

@@ -25,9 +25,10 @@ if TYPE_CHECKING:
 
 @dataclass(frozen=True, slots=True)
 class ArrayInfo:
-    """A declared array's dimensions and whether its elements are booleans."""
+    """A declared array's dimensions, each as its evaluated bounds ``(lo, hi)``, and whether
+    its elements are booleans."""
 
-    dims: tuple[ast.Dim, ...]
+    dims: tuple[tuple[int, int], ...]
     is_bool: bool
 
 
@@ -300,10 +301,10 @@ class Expander:
             raise SpecError(f"array '{name}' has {len(info.dims)} dimension"
                             f"{'s' if len(info.dims) != 1 else ''}, not {len(indices)}", span)
         values: list[int] = []
-        for index, dim in zip(indices, info.dims, strict=True):
+        for index, (lo, hi) in zip(indices, info.dims, strict=True):
             value = self.const_int(index, env)
-            if not dim.lo <= value <= dim.hi:
-                raise SpecError(f"index {value} out of range {dim.lo}..{dim.hi} of "
+            if not lo <= value <= hi:
+                raise SpecError(f"index {value} out of range {lo}..{hi} of "
                                 f"'{name}'" + _binding_text(env), index.span,
                                 hint="exclude it with a guard: forall i in ... if ...: ...")
             values.append(value)

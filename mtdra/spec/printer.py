@@ -78,6 +78,16 @@ def _expr(expr: ast.Expr) -> tuple[str, int]:
             assert_never(expr)
 
 
+def _bound(bound: ast.Bound) -> str:
+    """A bound as written: a literal as its digits, a term at the level the grammar reads
+    there (``sum``)."""
+    return str(bound) if isinstance(bound, int) else _wrap(bound, SUM)
+
+
+def _range(lo: ast.Bound, hi: ast.Bound) -> str:
+    return f"{_bound(lo)}..{_bound(hi)}"
+
+
 def _type(t: ast.VarType | None) -> str:
     match t:
         case None:
@@ -85,7 +95,7 @@ def _type(t: ast.VarType | None) -> str:
         case ast.BoolType():
             return " : bool"
         case ast.IntType(lo=lo, hi=hi):
-            return f" : {lo}..{hi}"
+            return f" : {_range(lo, hi)}"
         case _:
             assert_never(t)
 
@@ -94,7 +104,7 @@ def print_statement(stmt: ast.Statement) -> str:
     match stmt:
         case ast.VarDecl(owner=owner, names=names, type=vtype):
             decls = ", ".join(
-                d.name + "".join(f"[{dim.lo}..{dim.hi}]" for dim in d.dims) for d in names)
+                d.name + "".join(f"[{_range(dim.lo, dim.hi)}]" for dim in d.dims) for d in names)
             return f"{owner.value} {decls}{_type(vtype)}"
         case ast.Define(name=name, body=body):
             return f"define {name} := {print_expr(body)}"

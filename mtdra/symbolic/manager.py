@@ -14,6 +14,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from mtdra.errors import InputError
+from mtdra.resources import bdd_memory_limit
 
 Node = Any
 """A BDD node of either backend (``dd.cudd.Function`` or ``dd.autoref.Function``)."""
@@ -50,6 +51,9 @@ def make_manager(backend: str = "cudd", *, reorder: bool = False) -> Manager:
         import dd.cudd
 
         manager = dd.cudd.BDD(initial_cache_size=CUDD_INITIAL_CACHE)
+        limit = bdd_memory_limit()
+        if limit is not None:  # --memory-limit: CUDD's allocations fail beyond it
+            manager.configure(max_memory=limit)
     elif backend == "autoref":
         load_dd()
         import dd.autoref

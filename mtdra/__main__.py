@@ -1,0 +1,5 @@
+"""``python -m mtdra``: the ``mtdra`` program."""
+
+from mtdra.cli import console
+
+console()
