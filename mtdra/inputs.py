@@ -4,10 +4,12 @@ turned into a spec on the fly with the integer encoding."""
 from __future__ import annotations
 
 import os
-from importlib.util import find_spec
-from pathlib import Path
+from typing import TYPE_CHECKING
 
 from mtdra.spec import GR1Spec, Semantics, parse_spec, read_source
+
+if TYPE_CHECKING:
+    from pathlib import Path
 
 SCENARIO_SUFFIXES = (".yaml", ".yml")
 
@@ -15,6 +17,9 @@ SCENARIO_SUFFIXES = (".yaml", ".yml")
 def example_path(name: str) -> Path:
     """The path of a file shipped in ``mtdra.examples`` (the repository's ``examples/``), in a
     source checkout and in an installed package alike."""
+    from importlib.util import find_spec
+    from pathlib import Path
+
     examples = find_spec("mtdra.examples")
     if examples is None or examples.origin is None:
         raise FileNotFoundError("the package mtdra.examples is not installed")

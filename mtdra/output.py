@@ -18,14 +18,17 @@ machine losing power.) Every failure is an :class:`InputError` naming the path:
 
 from __future__ import annotations
 
+import contextlib
 import os
 import stat
-import tempfile
 from collections.abc import Iterable
-from pathlib import Path
+from typing import TYPE_CHECKING
 
 from mtdra import resources
 from mtdra.errors import InputError
+
+if TYPE_CHECKING:
+    from pathlib import Path
 
 
 def _cannot(path: str | os.PathLike[str], reason: str) -> InputError:
@@ -33,20 +36,20 @@ def _cannot(path: str | os.PathLike[str], reason: str) -> InputError:
 
 
 def check_file(path: str | os.PathLike[str], inputs: Iterable[str | os.PathLike[str]] = ()
-               ) -> Path:
-    """``path`` as a :class:`Path` if a command may write its output there (see the module
-    docstring); otherwise an :class:`InputError` that says why. ``inputs`` are the files the
-    command reads."""
+               ) -> str:
+    """``path`` as text if a command may write its output there (see the module docstring);
+    otherwise an :class:`InputError` that says why. ``inputs`` are the files the command
+    reads. (Paths are handled as text here: ``pathlib`` costs the programs' start 6 ms.)"""
     text = os.fspath(path)
     if not text:
         raise InputError("cannot write: the output path is empty", filename="''")
-    target = Path(text)
+    parent = os.path.dirname(text) or "."
     try:
-        info = os.stat(target)
+        info = os.stat(text)
     except FileNotFoundError:
         info = None
     except NotADirectoryError:
-        raise _cannot(text, f"{os.fspath(target.parent)!r} is not a folder") from None
+        raise _cannot(text, f"{parent!r} is not a folder") from None
     except OSError as error:
         raise _cannot(text, error.strerror or str(error)) from None
     if info is not None:
@@ -56,23 +59,24 @@ def check_file(path: str | os.PathLike[str], inputs: Iterable[str | os.PathLike[
             raise _cannot(text, "it exists and is not a regular file")
         for source in inputs:
             try:
-                if os.path.samefile(source, target):
+                if os.path.samefile(source, text):
                     raise _cannot(text, "it is an input of this command")
             except OSError:
                 continue
-    parent = target.parent
-    if not parent.is_dir():
-        if parent.exists():
-            raise _cannot(text, f"{os.fspath(parent)!r} is not a folder")
-        raise _cannot(text, f"the folder {os.fspath(parent)!r} does not exist")
+    if not os.path.isdir(parent):
+        if os.path.exists(parent):
+            raise _cannot(text, f"{parent!r} is not a folder")
+        raise _cannot(text, f"the folder {parent!r} does not exist")
     if not os.access(parent, os.W_OK | os.X_OK):
-        raise _cannot(text, f"permission denied in the folder {os.fspath(parent)!r}")
-    return target
+        raise _cannot(text, f"permission denied in the folder {parent!r}")
+    return text
 
 
 def check_folder(path: str | os.PathLike[str]) -> Path:
     """The output folder ``path``, created with its parents if missing; an
     :class:`InputError` if it cannot be."""
+    from pathlib import Path
+
     text = os.fspath(path)
     if not text:
         raise InputError("cannot write: the output folder is empty", filename="''")
@@ -107,17 +111,31 @@ def write_bytes(path: str | os.PathLike[str], chunks: Iterable[bytes]) -> None:
         raise _cannot(path, error.strerror or str(error)) from None
 
 
-def _write(target: Path, chunks: Iterable[bytes]) -> None:
-    fd, hidden = tempfile.mkstemp(prefix=f".{target.name}.", dir=os.fspath(target.parent))
+def _write(target: str, chunks: Iterable[bytes]) -> None:
+    fd, hidden = _hidden_file(target)
     resources.writing(hidden)
     try:
         with os.fdopen(fd, "wb") as stream:
             for chunk in chunks:
                 stream.write(chunk)
-        os.chmod(hidden, 0o644)
         os.replace(hidden, target)
     except BaseException:
-        Path(hidden).unlink(missing_ok=True)
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(hidden)
         raise
     finally:
         resources.written(hidden)
+
+
+def _hidden_file(target: str) -> tuple[int, str]:
+    """A new file ``.NAME.XXXXXXXX`` beside ``target``, opened for writing (mode 0o644 less the
+    umask, as the target would get). The name is random and the file made exclusively, as
+    ``tempfile.mkstemp`` does; that module is not imported for it (it costs every run 8 ms)."""
+    folder, name = os.path.split(target)
+    for _ in range(100):
+        hidden = os.path.join(folder, f".{name}.{os.urandom(6).hex()}")
+        try:
+            return os.open(hidden, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o644), hidden
+        except FileExistsError:
+            continue
+    raise FileExistsError(f"no free temporary name beside {target}")

@@ -28,7 +28,6 @@ import argparse
 import os
 import signal
 import sys
-import traceback
 from collections.abc import Callable
 from types import FrameType
 from typing import IO, Any, NoReturn
@@ -157,6 +156,8 @@ def _run(prog: str, main: Callable[[], int], debug: bool) -> int:
 def _internal(prog: str, error: BaseException, debug: bool) -> int:
     err = sys.stderr
     if debug:
+        import traceback  # only here: with textwrap, it costs every start 3 ms
+
         text = "".join(traceback.format_exception(error))
         _report(err, text.rstrip("\n"), EXIT_INTERNAL)
     return _report(err, f"{prog}: internal error: {type(error).__name__}: {error}"

@@ -31,7 +31,6 @@ import contextlib
 import os
 import signal
 import sys
-import threading
 import time
 from collections.abc import Callable, Iterator
 from types import FrameType
@@ -99,7 +98,8 @@ def clear_limits() -> None:
     test) would otherwise inherit: the timer and the CUDD cap (the data-segment cap stays)."""
     global _bdd_memory
     _bdd_memory = None
-    if threading.current_thread() is threading.main_thread():
+    threading = sys.modules.get("threading")  # imported by the time limit, if there is one
+    if threading is None or threading.current_thread() is threading.main_thread():
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, signal.SIG_DFL)
 
@@ -162,6 +162,8 @@ def _start_timer(seconds: float) -> None:
 
     def expire(signum: int, frame: FrameType | None) -> None:
         raise ResourceExhausted(message)
+
+    import threading  # only with a time limit: it costs every start 2.5 ms
 
     signal.signal(signal.SIGALRM, expire)
     signal.setitimer(signal.ITIMER_REAL, seconds)
