@@ -239,6 +239,35 @@ CASES = [
     Case("empty strategy for simulate", ["simulate", "empty.json", "--scenario",
                                          str(example_path("paper_example1.yaml")), "-o", "sim"],
          2, r"^empty\.json:1:1: error: not valid JSON: Expecting value$", setup=_empty),
+    # Sizes past the documented limits (mtdra.spec.limits, the scenario's MAX_CELLS).
+    Case("a billion array elements", ["check", "big.gr1"], 2,
+         r"^big\.gr1:1:5: error: this declaration makes the spec's variables more than 65,536 "
+         r"\(it declares 1,000,000,000\)$",
+         setup=_make("big.gr1", "sys a[1..1000000000] : bool\n")),
+    Case("a hundred million instances", ["check", "big.gr1"], 2,
+         r"^big\.gr1:2:21: error: this quantifier expands to 100,000,000 instances or more",
+         setup=_make("big.gr1", "sys a\nguarantee G (forall i in 1..100000000: a)\n")),
+    Case("an exponential chain of defines", ["synth", "big.gr1", "-o", "out.json"], 2,
+         r"^big\.gr1:42:1: error: with its defines and quantifiers expanded, this part has more "
+         r"than 4,294,967,296 operators",
+         setup=_make("big.gr1", "sys a\ndefine d0 := a\n"
+                     + "".join(f"define d{k} := (d{k - 1} & d{k - 1}) | d{k - 1}\n"
+                               for k in range(1, 40))
+                     + "guarantee G d39\n")),
+    Case("a domain of 10^18 values", ["synth", "big.gr1", "-o", "out.json"], 2,
+         r"^big\.gr1:1:9: error: a domain of 1,000,000,000,000,000,001 values \(at most "
+         r"1,048,576\)$", setup=_make("big.gr1", "sys x : 0..1000000000000000000\n")),
+    Case("10^5 variables", ["check", "big.gr1"], 2,
+         r"^big\.gr1:1:\d+: error: this declaration makes the spec's variables more than 65,536",
+         setup=_make("big.gr1", "sys " + ", ".join(f"a{k}" for k in range(100_000)) + "\n")),
+    Case("a 100000 x 100000 grid", ["generate", "big.yaml"], 2,
+         r"^big\.yaml: error: grid: 100000 x 100000 is 10,000,000,000 cells \(at most 262,144",
+         setup=_make("big.yaml", "name: huge\ngrid: {rows: 100000, cols: 100000}\n"
+                                 "targets: [[1, 2]]\nattacker: {start: [1, 1]}\n"
+                                 "defenders: [{start: [3, 3]}]\n")),
+    Case("a deep formula", ["check", "deep.gr1"], 2,
+         r"^deep\.gr1:2:\d+: error: this formula nests more than 400 operators deep$",
+         setup=_make("deep.gr1", "sys a\nguarantee G (" + " -> ".join(["a"] * 20_000) + ")\n")),
     # Resources.
     Case("memory limit", ["synth", "real.gr1", "--memory-limit", "1", "-o", "out.json"], 3,
          r"^mtdra: error: out of memory in the BDD library \(--memory-limit 1 MB\)$"),

@@ -83,6 +83,10 @@ class Scenario:
 
 _TOP_KEYS = {"name", "grid", "targets", "attacker", "defenders", "obstacles", "rules",
              "optimal_rules", "semantics", "vmax"}
+MAX_CELLS = 2**18
+"""Cells a grid may have (262,144, a 512 x 512 grid): the largest benchmark grid, 128 x 128,
+has 16,384, and solving it takes seconds; the generator lists every cell."""
+
 _GRID_KEYS = {"rows", "cols", "cell_width", "cell_height"}
 _RULE_KEYS = {"defender_may_stay", "attacker_may_stay", "capture", "neighbourhood"}
 _OPT_KEYS = {"enabled", "alpha", "beta"}
@@ -182,6 +186,10 @@ class _Reader:
                 raise self.fail(f"grid.{key}", "missing")
         rows = self.integer(grid["rows"], "grid.rows")
         cols = self.integer(grid["cols"], "grid.cols")
+        if rows * cols > MAX_CELLS:
+            raise self.fail("grid", f"{rows} x {cols} is {rows * cols:,} cells (at most "
+                                    f"{MAX_CELLS:,}: the game's state space grows with the "
+                                    "cells to the power of the vehicles)")
         width = self.number(grid.get("cell_width", 1.0), "grid.cell_width")
         height = self.number(grid.get("cell_height", 1.0), "grid.cell_height")
         name = top.get("name", "scenario")

@@ -28,8 +28,8 @@ from dataclasses import dataclass
 from typing import assert_never
 
 from mtdra.errors import Span, SpecError
-from mtdra.spec import ast
-from mtdra.spec.expand import ArrayInfo, Expander, balanced_and, element_name
+from mtdra.spec import ast, limits
+from mtdra.spec.expand import ArrayInfo, Expander, balanced_and, element_name, tree_size
 from mtdra.spec.gr1spec import GR1Part, GR1Spec, Kind, Variable
 from mtdra.spec.parser import NESTED_TOO_DEEPLY
 
@@ -130,6 +130,11 @@ class _Checker:
                 lo, hi = self.bound(decl.type.lo), self.bound(decl.type.hi)
                 if lo > hi:
                     raise SpecError(f"empty range {lo}..{hi}", decl.type.span)
+                if hi - lo + 1 > limits.MAX_DOMAIN:
+                    raise SpecError(f"a domain of {hi - lo + 1:,} values (at most "
+                                    f"{limits.MAX_DOMAIN:,})", decl.type.span,
+                                    hint="integers are compiled value by value; scale the "
+                                         "quantity down or split it into several variables")
             case _:
                 assert_never(decl.type)
         for d in decl.names:
@@ -140,6 +145,13 @@ class _Checker:
                 if dim_lo > dim_hi:
                     raise SpecError(f"empty array dimension {dim_lo}..{dim_hi}", dim.span)
                 dims.append((dim_lo, dim_hi))
+            elements = 1
+            for dim_lo, dim_hi in dims:
+                elements *= dim_hi - dim_lo + 1
+            if elements > limits.MAX_INSTANCES or \
+                    len(self.variables) + elements > limits.MAX_VARIABLES:
+                raise SpecError(f"this declaration makes the spec's variables more than "
+                                f"{limits.MAX_VARIABLES:,} (it declares {elements:,})", d.span)
             if dims:
                 self.arrays[d.name] = ArrayInfo(tuple(dims), is_bool)
             for indices in _index_tuples(tuple(dims)):
@@ -261,6 +273,11 @@ class _Checker:
         not G F (a & b).
         """
         formula = expander.expand(part.formula, {})
+        if tree_size(formula, limits.MAX_PART_NODES) is None:
+            raise SpecError(f"with its defines and quantifiers expanded, this part has more than "
+                            f"{limits.MAX_PART_NODES:,} operators and operands", part.span,
+                            hint="a define used several times is copied at each use; "
+                                 "split the part, or write the repeated formula once")
         classified: list[GR1Part] = []
         for conjunct in _conjuncts(formula):
             classified.extend(self.classify(part, conjunct, number))

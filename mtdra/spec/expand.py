@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Literal, assert_never, cast
 
 from mtdra.errors import Span, SpecError
-from mtdra.spec import ast
+from mtdra.spec import ast, limits
 
 if TYPE_CHECKING:
     # Imported where quantifiers are expanded: a spec without them never makes its classes.
@@ -55,6 +55,39 @@ def _connective(op: ast.BinOp, a: _Fn, b: _Fn) -> _Fn:
             assert_never(op)
 
 
+def _too_many(binders: tuple[ast.Binder, ...], count: int) -> SpecError:
+    span = binders[0].span
+    if span is not None and binders[-1].span is not None:
+        last = binders[-1].span
+        span = Span(span.line, span.col, last.end_line, last.end_col)
+    return SpecError(f"this quantifier expands to {count:,} instances or more (at most "
+                     f"{limits.MAX_INSTANCES:,})", span)
+
+
+def tree_size(expr: ast.Expr, limit: int) -> int | None:
+    """The number of nodes of ``expr`` read as a tree (a subformula shared by several parents
+    counts once for each), or None if it is more than ``limit``. Linear in the number of
+    distinct nodes: each one's size is computed once."""
+    sizes: dict[int, int] = {}
+    keep: list[ast.Expr] = []  # the nodes whose ids are in ``sizes`` stay alive
+    stack: list[tuple[ast.Expr, bool]] = [(expr, False)]
+    while stack:
+        node, children_done = stack.pop()
+        if id(node) in sizes:
+            continue
+        children = ast.children(node)
+        if not children_done and children:
+            stack.append((node, True))
+            stack.extend((child, False) for child in children if id(child) not in sizes)
+            continue
+        size = 1 + sum(sizes[id(child)] for child in children)
+        if size > limit:
+            return None
+        sizes[id(node)] = size
+        keep.append(node)
+    return sizes[id(expr)]
+
+
 def element_name(base: str, indices: tuple[int, ...]) -> str:
     return base + "".join(f"[{i}]" for i in indices)
 
@@ -77,6 +110,10 @@ class Expander:
         self._names: dict[int, tuple[ast.Expr, tuple[str, ...]]] = {}
         self._bodies: dict[tuple[int, tuple[int | None, ...]], ast.Expr] = {}
         self._segments: dict[tuple[object, ...], tuple[ast.Quantifier, ast.Expr]] = {}
+        # The expansion of each define under each binding of the indices it is used with: a
+        # define used k times is expanded once and shared, so that a chain of defines each
+        # using the one before several times costs linear time (and memory), not exponential.
+        self._define_uses: dict[tuple[str, tuple[tuple[str, int], ...]], ast.Expr] = {}
 
     # -- compile-time integers (indices, ranges, guards) --------------------------------------
     #
@@ -237,7 +274,12 @@ class Expander:
                 if name in self.scalars:
                     return expr
                 if name in self.defines:
-                    return self.expand(self.defines[name].body, env)
+                    key = (name, tuple(sorted(env.items())))
+                    shared = self._define_uses.get(key)
+                    if shared is None:
+                        shared = self.expand(self.defines[name].body, env)
+                        self._define_uses[key] = shared
+                    return shared
                 if name in self.arrays:
                     dims = len(self.arrays[name].dims)
                     raise SpecError(f"array '{name}' needs {dims} "
@@ -363,6 +405,11 @@ class Expander:
                 return None
             los.append(lo)
             sizes.append(max(hi - lo + 1, 0))
+        count = 1
+        for size in sizes:
+            count *= size
+        if count > limits.MAX_INSTANCES:
+            raise _too_many(binders, count)
         return Grid(names, tuple(los), tuple(sizes))
 
     def segment(self, s: Segments, start: int, stop: int) -> ast.Expr | None:
@@ -436,6 +483,8 @@ class Expander:
             step: list[dict[str, int]] = []
             for partial in results:
                 lo, hi = self.const_int(binder.lo, partial), self.const_int(binder.hi, partial)
+                if len(step) + hi - lo + 1 > limits.MAX_INSTANCES:
+                    raise _too_many(binders, len(step) + hi - lo + 1)
                 step.extend({**partial, binder.name: v} for v in range(lo, hi + 1))
             results = step
         return results
