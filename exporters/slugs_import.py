@@ -17,6 +17,7 @@ DSL text that our checker accepts (it is checked before it is returned).
 from __future__ import annotations
 
 import re
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -385,12 +386,18 @@ def read_slugsin(text: str, filename: str = "<input>") -> str:
 
 def _bounded(read: Callable[[str, str], str], text: str, filename: str) -> str:
     """``read(text, filename)``, with a formula nested beyond what the recursive readers and
-    the checker can follow reported as a ``SlugsImportError``."""
+    the checker can follow, and an integer longer than Python converts, reported as a
+    ``SlugsImportError``."""
     try:
         return read(text, filename)
     except RecursionError:
         raise SlugsImportError("a formula is nested too deeply to import (beyond Python's "
                                "recursion limit)", filename=filename) from None
+    except ValueError as error:
+        if "integer string conversion" not in str(error):
+            raise
+        raise SlugsImportError(f"an integer of more than {sys.get_int_max_str_digits()} "
+                               "digits", filename=filename) from None
 
 
 def _read_structuredslugs(text: str, filename: str) -> str:

@@ -21,7 +21,7 @@ from __future__ import annotations
 import contextlib
 import os
 import stat
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable, Iterator
 from typing import TYPE_CHECKING
 
 from mtdra import resources
@@ -97,18 +97,29 @@ def write_text(path: str | os.PathLike[str], text: str) -> None:
     write_chunks(path, [text])
 
 
-def write_chunks(path: str | os.PathLike[str], chunks: Iterable[str]) -> None:
-    """Write the concatenated ``chunks`` to ``path`` as :func:`write_text` does."""
-    write_bytes(path, (chunk.encode("utf-8") for chunk in chunks))
+def write_chunks(path: str | os.PathLike[str], chunks: Iterable[str],
+                 progress: Callable[[int], None] | None = None) -> None:
+    """Write the concatenated ``chunks`` to ``path`` as :func:`write_text` does; ``progress``
+    is called with the bytes written so far after each chunk."""
+    write_bytes(path, (chunk.encode("utf-8") for chunk in chunks), progress)
 
 
-def write_bytes(path: str | os.PathLike[str], chunks: Iterable[bytes]) -> None:
+def write_bytes(path: str | os.PathLike[str], chunks: Iterable[bytes],
+                progress: Callable[[int], None] | None = None) -> None:
     """Write the concatenated byte ``chunks`` to ``path`` atomically."""
     target = check_file(path)
     try:
-        _write(target, chunks)
+        _write(target, chunks if progress is None else _counted(chunks, progress))
     except OSError as error:
         raise _cannot(path, error.strerror or str(error)) from None
+
+
+def _counted(chunks: Iterable[bytes], progress: Callable[[int], None]) -> Iterator[bytes]:
+    written = 0
+    for chunk in chunks:
+        yield chunk
+        written += len(chunk)
+        progress(written)
 
 
 def _write(target: str, chunks: Iterable[bytes]) -> None:

@@ -154,9 +154,11 @@ class ExplicitStrategy:
         return json_chunks(self.head(), item_blocks(state_item, len(self.states), states),
                            item_blocks(move_item, len(self.transitions), moves))
 
-    def write(self, path: str | os.PathLike[str]) -> None:
-        """Write :meth:`to_json` to ``path`` atomically (a temporary file, then a rename)."""
-        write_chunks(path, self.json_chunks())
+    def write(self, path: str | os.PathLike[str],
+              progress: Callable[[int], None] | None = None) -> None:
+        """Write :meth:`to_json` to ``path`` atomically (a temporary file, then a rename).
+        ``progress`` is called with the bytes written so far."""
+        write_chunks(path, self.json_chunks(), progress)
 
 
 def json_chunks(head: dict[str, Any], states: Iterable[str],

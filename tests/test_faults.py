@@ -147,18 +147,6 @@ def _copy_real(work: Path) -> None:
     (work / "self.gr1").write_text((work / "real.gr1").read_text())
 
 
-def _read_only_folder(work: Path) -> None:
-    (work / "ro").mkdir()
-    (work / "ro").chmod(0o555)
-
-
-def _both(*steps: Callable[[Path], None]) -> Callable[[Path], None]:
-    def setup(work: Path) -> None:
-        for step in steps:
-            step(work)
-    return setup
-
-
 CASES = [
     # Output paths, refused before the solve.
     Case("missing folder", ["synth", "real.gr1", "-o", "no/such/s.json"], 2,
@@ -236,6 +224,13 @@ CASES = [
     Case("deep Slugs formula", ["import", "deep.structuredslugs", "-o", "d.gr1"], 2,
          r"^deep\.structuredslugs: error: a formula is nested too deeply to import",
          setup=_deep_slugs),
+    Case("huge Slugs integer", ["import", "big.structuredslugs", "-o", "b.gr1"], 2,
+         r"^big\.structuredslugs: error: an integer of more than 4300 digits$",
+         setup=_make("big.structuredslugs", "[INPUT]\nx:0..." + "9" * 5000
+                     + "\n\n[OUTPUT]\ny\n\n[SYS_LIVENESS]\ny\n")),
+    Case("import to /dev/full", ["import", "s.structuredslugs"], 2,
+         r"cannot write standard output: No space left on device$", stdout="full",
+         setup=_make("s.structuredslugs", "[OUTPUT]\ny\n\n[SYS_LIVENESS]\ny\n")),
     Case("empty strategy for simulate", ["simulate", "empty.json", "--scenario",
                                          str(example_path("paper_example1.yaml")), "-o", "sim"],
          2, r"^empty\.json:1:1: error: not valid JSON: Expecting value$", setup=_empty),
@@ -277,6 +272,19 @@ CASES = [
     Case("bad limit", ["synth", "real.gr1", "--time-limit", "0"], 2,
          r"error: --time-limit must be positive$"),
 ]
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root may write into a read-only folder")
+def test_a_read_only_folder_is_refused_before_the_solve(specs: Path, tmp_path: Path) -> None:
+    folder = tmp_path / "ro"
+    folder.mkdir()
+    folder.chmod(0o555)
+    done = subprocess.run([sys.executable, "-m", "mtdra", "synth", str(specs / "real.gr1"),
+                           "-o", str(folder / "s.json")], capture_output=True, text=True,
+                          check=False)
+    assert (done.returncode, done.stderr) == (
+        2, f"{folder / 's.json'}: error: cannot write: permission denied in the folder "
+           f"'{folder}'\n")
 
 
 def _strategy(work: Path) -> None:

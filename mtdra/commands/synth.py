@@ -181,7 +181,9 @@ def synth(spec: GR1Spec, options: SynthOptions, out: TextIO) -> int:
             else:
                 # Straight from arrays to the file for a large strategy (see strategy_of).
                 strategy = strategy_of(solution)
-            strategy.write(options.output)
+            progress.phase()
+            strategy.write(options.output, progress=lambda written: progress.report(
+                f"writing {options.output}: {written / 2**20:.0f} MiB"))
             counts = strategy.state_count, strategy.transition_count
             seconds["extract"] = time.perf_counter() - started
             out.write(f"strategy: {counts[0]} states, {counts[1]} transitions -> "

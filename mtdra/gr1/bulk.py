@@ -112,9 +112,11 @@ class StrategyTable:
                                   [False, *env_flags, False]))
         return json_chunks(head, states, moves)
 
-    def write(self, path: str | os.PathLike[str]) -> None:
-        """Write the strategy file to ``path`` atomically, a piece at a time."""
-        write_chunks(path, self.json_chunks())
+    def write(self, path: str | os.PathLike[str],
+              progress: Callable[[int], None] | None = None) -> None:
+        """Write the strategy file to ``path`` atomically, a piece at a time.
+        ``progress`` is called with the bytes written so far."""
+        write_chunks(path, self.json_chunks(), progress)
 
 
 def _typed(row: list[int], flags: list[bool]) -> tuple[bool | int, ...]:
