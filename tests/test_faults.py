@@ -341,13 +341,15 @@ def test_a_signal_mid_run_leaves_the_old_file_and_no_temporary_one(
     process = subprocess.Popen([sys.executable, "-m", "mtdra", "synth", str(spec), "-o",
                                 str(target)], stdout=subprocess.DEVNULL,
                                stderr=subprocess.PIPE, text=True)
-    # Once the report's first line would be out the solve has begun; the strategy of 136,495
-    # states takes about two seconds more to write.
-    time.sleep(1.5)
+    # The signal comes while the strategy (136,495 states) is being written: once its hidden
+    # temporary file exists beside the target.
+    deadline = time.monotonic() + 120
+    while not any(p.name.startswith(".out.json.") for p in tmp_path.iterdir()):
+        assert process.poll() is None, "the run ended before it wrote"
+        assert time.monotonic() < deadline
+        time.sleep(0.005)
     process.send_signal(sig)
     _, err = process.communicate(timeout=60)
-    if process.returncode == 0:
-        pytest.skip("the run ended before the signal")
     assert (process.returncode, err) == (code, f"mtdra: {word}\n")
     assert target.read_text() == OLD
     assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []
