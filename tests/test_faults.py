@@ -425,3 +425,18 @@ def test_a_hostile_file_in_the_old_cache_folder_is_never_run(tmp_path: Path,
     assert done.returncode == 0, done.stderr
     assert not marker.exists()
     assert sorted(p.name for p in cache.iterdir()) == before
+
+
+def test_progress_lines_report_the_fixpoint_and_the_file_being_written(tmp_path: Path) -> None:
+    spec = _grid(tmp_path, 16)
+    done = subprocess.run([sys.executable, "-m", "mtdra", "synth", str(spec), "-o",
+                           str(tmp_path / "s.json"), "--progress"],
+                          capture_output=True, text=True, check=False)
+    assert done.returncode == 0, done.stderr
+    lines = done.stderr.splitlines()
+    assert lines[0] == "mtdra: progress: z iteration 1, goal 1 of 1: y 1, x 0"
+    assert any(re.fullmatch(r"mtdra: progress: writing .*s\.json: \d+ MiB", line)
+               for line in lines)
+    quiet = subprocess.run([sys.executable, "-m", "mtdra", "synth", str(spec)],
+                           capture_output=True, text=True, check=False)
+    assert quiet.stderr == ""  # not a terminal: no progress unless asked
