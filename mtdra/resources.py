@@ -34,6 +34,7 @@ import sys
 import time
 from collections.abc import Callable, Iterator
 from types import FrameType
+from typing import Any
 
 from mtdra.errors import InputError
 
@@ -45,6 +46,8 @@ IMPORT_ROOM = 256 * 2**20
 (numpy and matplotlib map their buffers when imported)."""
 
 _bdd_memory: int | None = None
+_watchdog_stop: Any = None
+"""The event that tells the watchdog of the time limit to stand down (a ``threading.Event``)."""
 _pending: set[str] = set()
 """Temporary files being written (``mtdra.output``), removed by the watchdog before it ends
 the process."""
@@ -98,6 +101,8 @@ def clear_limits() -> None:
     test) would otherwise inherit: the timer and the CUDD cap (the data-segment cap stays)."""
     global _bdd_memory
     _bdd_memory = None
+    if _watchdog_stop is not None:
+        _watchdog_stop.set()
     threading = sys.modules.get("threading")  # imported by the time limit, if there is one
     if threading is None or threading.current_thread() is threading.main_thread():
         signal.setitimer(signal.ITIMER_REAL, 0)
@@ -167,13 +172,16 @@ def _start_timer(seconds: float) -> None:
 
     signal.signal(signal.SIGALRM, expire)
     signal.setitimer(signal.ITIMER_REAL, seconds)
-    watchdog = threading.Thread(target=_watch, args=(seconds + GRACE, message), daemon=True,
-                                name="mtdra-time-limit")
+    global _watchdog_stop
+    _watchdog_stop = threading.Event()
+    watchdog = threading.Thread(target=_watch, args=(seconds + GRACE, message, _watchdog_stop),
+                                daemon=True, name="mtdra-time-limit")
     watchdog.start()
 
 
-def _watch(after: float, message: str) -> None:
-    time.sleep(after)
+def _watch(after: float, message: str, stop: Any) -> None:
+    if stop.wait(after):  # the limits were cleared: the run ended in time
+        return
     for path in list(_pending):
         with contextlib.suppress(OSError):
             os.unlink(path)

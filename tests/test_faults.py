@@ -440,3 +440,20 @@ def test_progress_lines_report_the_fixpoint_and_the_file_being_written(tmp_path:
     quiet = subprocess.run([sys.executable, "-m", "mtdra", "synth", str(spec)],
                            capture_output=True, text=True, check=False)
     assert quiet.stderr == ""  # not a terminal: no progress unless asked
+
+
+def test_a_run_that_ends_in_time_stands_the_watchdog_down(specs: Path) -> None:
+    """In a process that goes on after the command (a script, the tests), the time limit's
+    watchdog must not end it later."""
+    done = _program(f"""
+        import time
+        from mtdra import resources
+        from mtdra.cli import main
+        resources.GRACE = 0.1
+        assert main(["synth", {str(specs / "real.gr1")!r}, "--time-limit", "5"]) == 0
+        assert main(["synth", {str(specs / "real.gr1")!r}, "--time-limit", "0.5"]) == 0
+        time.sleep(6)  # past both limits and their grace
+        print("alive")
+    """)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.endswith("alive\n")
