@@ -124,33 +124,62 @@ def run_program(prog: str, main: Callable[[], int]) -> NoReturn:
 
 
 def _run(prog: str, main: Callable[[], int], debug: bool) -> int:
-    err = sys.stderr
     try:
         return main()
-    except SystemExit as stop:  # argparse: --help, --version, usage errors
-        return _exit_code(stop.code)
-    except StreamError as error:
+    except BaseException as error:
+        try:
+            return _answer(prog, error, debug)
+        finally:
+            # The traceback keeps the failed run's frames alive, and with them its BDDs; left
+            # to the collector at exit, dd's manager can go before its nodes and complain on
+            # standard error. The run is over: the frames let go of them now, in order.
+            _release(error)
+
+
+def _release(error: BaseException) -> None:
+    """Drop the frames that ``error`` and the exceptions chained to it hold."""
+    import traceback
+
+    seen: set[int] = set()
+    pending: list[BaseException | None] = [error]
+    while pending:
+        current = pending.pop()
+        if current is None or id(current) in seen:
+            continue
+        seen.add(id(current))
+        if current.__traceback__ is not None:
+            traceback.clear_frames(current.__traceback__)
+            current.__traceback__ = None
+        pending += [current.__cause__, current.__context__]
+
+
+def _answer(prog: str, error: BaseException, debug: bool) -> int:
+    """The exit code of a run that ended with ``error``, its one line written."""
+    err = sys.stderr
+    if isinstance(error, SystemExit):  # argparse: --help, --version, usage errors
+        return _exit_code(error.code)
+    if isinstance(error, StreamError):
         return _report(err, f"{prog}: error: {error}", EXIT_BAD_INPUT)
-    except MtdraError as error:
+    if isinstance(error, MtdraError):
         return _report(err, str(error), EXIT_BAD_INPUT)
-    except ResourceExhausted as error:
+    if isinstance(error, ResourceExhausted):
         return _report(err, f"{prog}: error: {error}", EXIT_INTERNAL)
-    except MemoryError:
+    if isinstance(error, MemoryError):
         return _report(err, f"{prog}: error: out of memory", EXIT_INTERNAL)
-    except KeyboardInterrupt:
+    if isinstance(error, KeyboardInterrupt):
         return _report(err, f"{prog}: interrupted", EXIT_INTERRUPTED)
-    except Terminated:
+    if isinstance(error, Terminated):
         return _report(err, f"{prog}: terminated", EXIT_TERMINATED)
-    except OSError as error:
-        if error.filename is not None:  # a path the user gave, met where no check caught it
-            name = os.fsdecode(error.filename)
-            return _report(err, f"{name}: error: {error.strerror or error}", EXIT_BAD_INPUT)
-        return _internal(prog, error, debug)
-    except Exception as error:
-        exhausted = exhausted_in_bdd_library(error)
-        if exhausted is not None:
-            return _report(err, f"{prog}: error: {exhausted}", EXIT_INTERNAL)
-        return _internal(prog, error, debug)
+    if isinstance(error, OSError) and error.filename is not None:
+        # A path the user gave, met where no check caught it.
+        name = os.fsdecode(error.filename)
+        return _report(err, f"{name}: error: {error.strerror or error}", EXIT_BAD_INPUT)
+    if not isinstance(error, Exception):  # GeneratorExit and the like: not ours to report
+        raise error
+    exhausted = exhausted_in_bdd_library(error)
+    if exhausted is not None:
+        return _report(err, f"{prog}: error: {exhausted}", EXIT_INTERNAL)
+    return _internal(prog, error, debug)
 
 
 def _internal(prog: str, error: BaseException, debug: bool) -> int:

@@ -310,8 +310,8 @@ def test_a_fault_gives_its_exit_code_and_one_line(case: Case, specs: Path, tmp_p
     if case.stderr == "pipe":
         assert lines, "no message"
         assert re.search(case.message, lines[0]), lines[0]
-        assert not any(line.startswith("  ") for line in lines[1:] if "^" not in line
-                       and not line.startswith("    ")), done.stderr
+        # One message: a located one may show the offending line, a caret and a hint.
+        assert all(line.startswith(("    ", "hint: ")) for line in lines[1:]), done.stderr
     assert "Traceback" not in done.stderr
     assert target.read_bytes() == before
     assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []
