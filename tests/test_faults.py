@@ -338,9 +338,12 @@ def test_a_signal_mid_run_leaves_the_old_file_and_no_temporary_one(
     spec = _grid(tmp_path, 64)
     target = tmp_path / "out.json"
     target.write_text(OLD)
+    # A shell starts background jobs with SIGINT ignored, and Python then leaves it ignored:
+    # the child gets the default disposition back, as a program run from a terminal has it.
     process = subprocess.Popen([sys.executable, "-m", "mtdra", "synth", str(spec), "-o",
                                 str(target)], stdout=subprocess.DEVNULL,
-                               stderr=subprocess.PIPE, text=True)
+                               stderr=subprocess.PIPE, text=True,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     # The signal comes while the strategy (136,495 states) is being written: once its hidden
     # temporary file exists beside the target.
     deadline = time.monotonic() + 120
