@@ -27,17 +27,18 @@ from mtdra.exporters.registry import SPEC_FORMATS, spec_exporters
 from mtdra.gr1 import CounterStrategy, Solution, solve
 from mtdra.gr1 import counterstrategy as _counterstrategy
 from mtdra.gr1 import extract as _extract
-from mtdra.hybrid.automaton import ControllerOptions, HybridRun, Samples, sample, simulate_paths
-from mtdra.hybrid.closed_loop import DiscreteRun, run_strategy
+from mtdra.hybrid.automaton import ControllerOptions, HybridRun, Samples, sample
+from mtdra.hybrid.closed_loop import DiscreteRun, drive, run_strategy
 from mtdra.hybrid.defenders import CounterDefender, parse_defender
-from mtdra.hybrid.geometry import Grid
 from mtdra.inputs import example_path, load_spec_or_scenario
 from mtdra.scenario.model import Scenario
 from mtdra.scenario.model import load_scenario as _load_scenario
+from mtdra.spec import parse_spec
 from mtdra.spec.gr1spec import GR1Spec, InitMode, Semantics
 from mtdra.strategy import ExplicitStrategy
 from mtdra.verify.report import CheckResult
 from mtdra.verify.strategy_check import check_strategy
+from mtdra.verify.strategy_file import read_spec_source
 
 __all__ = [
     "Simulation",
@@ -99,12 +100,8 @@ def verify_strategy(strategy: ExplicitStrategy | Mapping[str, Any] | str | Path,
     else:
         data = strategy
     if spec is None:
-        from mtdra.spec import parse_spec
-
-        text = data.get("spec", {}).get("text") if isinstance(data, Mapping) else None
-        if not isinstance(text, str):
-            raise ValueError("the strategy embeds no spec text; pass spec=")
-        spec = parse_spec(text, data["spec"].get("filename"))
+        source = read_spec_source(data)  # InputError if the file is not a strategy
+        spec = parse_spec(source.text, source.filename)
     return check_strategy(data, spec)
 
 
@@ -140,9 +137,5 @@ def simulate(strategy: ExplicitStrategy | Mapping[str, Any], scenario: Scenario,
         raise ValueError("a counterstrategy drives the defenders of an unrealizable scenario; "
                          "use mtdra simulate for that")
     discrete = run_strategy(data, scenario, behaviour, steps)
-    grid = Grid(scenario.rows, scenario.cols, scenario.cell_width, scenario.cell_height,
-                scenario.obstacles)
-    names = ["a"] + [f"d{k}" for k in range(1, len(scenario.defenders) + 1)]
-    paths = [(name, discrete.path(k), scenario.vmax) for k, name in enumerate(names)]
-    hybrid = simulate_paths(grid, paths, options)
+    hybrid = drive(scenario, discrete, options)
     return Simulation(discrete, hybrid, sample(hybrid))

@@ -188,6 +188,9 @@ def _watch(after: float, message: str, stop: Any) -> None:
     try:
         os.write(2, f"{_prog()}: error: {message}\n".encode())
     finally:
+        # The main thread is inside a call into CUDD that does not return, so no exception
+        # can reach it: the process is ended from here, without the interpreter's teardown
+        # (which would wait for that call). Only this hard stop of the time limit does so.
         os._exit(3)
 
 

@@ -39,8 +39,6 @@ EXIT_VERIFIED = 0
 EXIT_VIOLATED = 1
 EXIT_BAD_INPUT = 2
 
-_progress = Progress("mtdra-verify", enabled=False)
-
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The arguments shared by ``mtdra-verify`` and ``mtdra verify``."""
@@ -84,8 +82,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _run(args: argparse.Namespace) -> int:
-    global _progress
-    _progress = Progress("mtdra-verify", args.progress)
+    lines = Progress("mtdra-verify", args.progress)
     strategy_path = Path(args.strategy)
     spec_path = None if args.spec is None else Path(args.spec)
     data, spec = load_strategy(strategy_path, spec_path, InitMode(args.init))
@@ -97,7 +94,7 @@ def _run(args: argparse.Namespace) -> int:
         result = _located(lambda: _check_symbolic_file(data, strategy_path, spec), where)
         _print(result.to_json() if args.json else result.report(), args.json)
         return EXIT_VERIFIED if result.ok else EXIT_VIOLATED
-    progress = _report_progress if _progress.enabled else None
+    progress = _explored(lines) if lines.enabled else None
     result = _located(
         lambda: _check(data, spec, args.symbolic, args.max_states, progress), where)
     scenario_path = getattr(args, "scenario", None)
@@ -186,8 +183,11 @@ def _check_symbolic_file(meta: dict[str, object], meta_path: Path, spec: GR1Spec
     return check_symbolic_strategy(meta, str(bdd_path), spec)
 
 
-def _report_progress(states: int, transitions: int, depth: int) -> None:
-    _progress.report(f"explored {states} states, {transitions} transitions, depth {depth}")
+def _explored(lines: Progress) -> ProgressCallback:
+    """The explicit search's report of its progress, as ``lines`` of the program's progress."""
+    def report(states: int, transitions: int, depth: int) -> None:
+        lines.report(f"explored {states} states, {transitions} transitions, depth {depth}")
+    return report
 
 
 def _check(data: object, spec: GR1Spec, symbolic: bool, max_states: int = EXPLICIT_LIMIT,

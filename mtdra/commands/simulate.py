@@ -79,10 +79,9 @@ def _synthesize(scenario_path: str, out: Path) -> tuple[dict[str, Any] | None, A
 
 
 def run(args: argparse.Namespace) -> int:
-    from mtdra.hybrid.automaton import ControllerOptions, FieldKind, sample, simulate_paths
-    from mtdra.hybrid.closed_loop import run_counter, run_strategy
+    from mtdra.hybrid.automaton import ControllerOptions, FieldKind, sample
+    from mtdra.hybrid.closed_loop import drive, run_counter, run_strategy, vehicle_names
     from mtdra.hybrid.defenders import CounterDefender, parse_defender
-    from mtdra.hybrid.geometry import Grid
     from mtdra.hybrid.run import dump_json, load_run, run_dict, samples_csv
     from mtdra.inputs import is_scenario
     from mtdra.output import check_folder, write_text
@@ -152,13 +151,10 @@ def run(args: argparse.Namespace) -> int:
         source["verified"] = "unrealizable (counterstrategy)"
         discrete = run_counter(counter, scenario, args.steps)
         description = counter.description
-    grid = Grid(scenario.rows, scenario.cols, scenario.cell_width, scenario.cell_height,
-                scenario.obstacles)
     options = ControllerOptions(FieldKind(args.field), math.radians(args.theta),
                                 not args.unsynchronized, args.dwell)
-    names = ["a"] + [f"d{k}" for k in range(1, len(scenario.defenders) + 1)]
-    paths = [(name, discrete.path(k), scenario.vmax) for k, name in enumerate(names)]
-    hybrid = simulate_paths(grid, paths, options)
+    names = vehicle_names(scenario)
+    hybrid = drive(scenario, discrete, options)
     samples = sample(hybrid, args.samples_per_step)
     write_text(out / "trajectory.csv", samples_csv(samples))
     write_text(out / "run.json",

@@ -1,4 +1,4 @@
-"""Mutually exclusive booleans solved as one integer each (issue 8).
+"""Mutually exclusive booleans solved as one integer each.
 
 The paper writes positions one proposition per cell (``a[i][j]``: the attacker is in cell
 (i, j)) and adds "singularity" constraints: in every step exactly one of them is true. Solved as

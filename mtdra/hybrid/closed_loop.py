@@ -15,8 +15,10 @@ from dataclasses import dataclass
 from typing import Any
 
 from mtdra.errors import InputError
+from mtdra.hybrid.automaton import ControllerOptions, HybridRun, simulate_paths
 from mtdra.hybrid.decode import Decoder, Position, Value
 from mtdra.hybrid.defenders import CounterDefender, Defender, DefenderView, nearest_answer
+from mtdra.hybrid.geometry import Grid
 from mtdra.scenario.model import Capture, Cell, Scenario, cell_label
 
 
@@ -157,3 +159,19 @@ def run_counter(counter: CounterDefender, scenario: Scenario, max_steps: int) ->
         goal = scenario.targets[min(position.phase, len(scenario.targets) - 1)]
         before, state = position, nearest_answer(scenario, answers, goal, danger)[1]
     raise AssertionError("unreachable")
+
+
+def drive(scenario: Scenario, discrete: DiscreteRun,
+          options: ControllerOptions | None = None) -> HybridRun:
+    """The continuous run of a discrete play: every vehicle (the attacker ``a``, then the
+    defenders ``d1``, ``d2``, ...) follows its cells on the scenario's grid, on one schedule."""
+    grid = Grid(scenario.rows, scenario.cols, scenario.cell_width, scenario.cell_height,
+                scenario.obstacles)
+    names = vehicle_names(scenario)
+    paths = [(name, discrete.path(k), scenario.vmax) for k, name in enumerate(names)]
+    return simulate_paths(grid, paths, options)
+
+
+def vehicle_names(scenario: Scenario) -> list[str]:
+    """The names of the vehicles in a run: ``a``, then ``d1``, ``d2``, ..."""
+    return ["a"] + [f"d{k}" for k in range(1, len(scenario.defenders) + 1)]

@@ -1,4 +1,4 @@
-"""Quantifier guards that name their own solutions, solved instead of tried (issue 8).
+"""Quantifier guards that name their own solutions, solved instead of tried.
 
 The paper's one-hot rules quantify over pairs of cells: ``exists k, l if (k, l) = (i - 1, j)
 | (k, l) = (i + 1, j) | ...: d[k][l]'`` (the neighbours of (i, j)) and ``forall k, l if (k, l)
