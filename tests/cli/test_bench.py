@@ -26,7 +26,7 @@ from mtdra.scenario.model import parse_scenario
 from mtdra.spec import parse_spec
 from mtdra.spec.gr1spec import Semantics
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _grid(n: int) -> Instance:

@@ -24,7 +24,7 @@ from mtdra.spec import parse_spec
 from mtdra.spec.gr1spec import Semantics
 from mtdra.verify.scenario_game import GameState, caught, scenario_realizable, solve_scenario
 
-EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 
 def corridor(cols: int, attacker: int, defender: int, targets: tuple[int, ...],

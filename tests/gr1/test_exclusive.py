@@ -38,7 +38,7 @@ from mtdra.verify.strategy_check import check_strategy
 from mtdra.verify.strategy_file import read_strategy
 from mtdra.verify.symbolic_check import check_strategy_symbolically, check_symbolic_strategy
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 PAPER = ROOT / "examples" / "paper_example1.yaml"
 
 def _plain_is_quick(scenario: Scenario) -> bool:
@@ -351,7 +351,7 @@ def test_synth_solves_groups_as_integers_and_writes_the_same_files(tmp_path: Pat
 
     from mtdra.commands.synth import SynthOptions, synth
 
-    root = Path(__file__).resolve().parent.parent / "examples"
+    root = Path(__file__).resolve().parents[2] / "examples"
     for name, realizable in (("paper_example1.yaml", True), ("defender_may_stay.yaml", False)):
         spec = parse_spec(generate_onehot(load_scenario(root / name)))
         written = []

@@ -28,7 +28,7 @@ from mtdra.spec.gr1spec import GR1Spec
 from mtdra.verify.strategy_check import check_strategy
 from mtdra.verify.strategy_file import read_strategy
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 PAPER = ROOT / "examples" / "paper_example1.yaml"
 
 

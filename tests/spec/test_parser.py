@@ -26,9 +26,9 @@ from spec_gen import KEYWORDS
 from mtdra.spec import Kind, SpecError, ast, check_text, parse_spec, parse_text, print_expr
 from mtdra.spec.parser import MAX_DEPTH
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 
-EXAMPLE_TEXT = (Path(__file__).resolve().parent.parent / "examples" / "paper_example1.gr1"
+EXAMPLE_TEXT = (Path(__file__).resolve().parents[2] / "examples" / "paper_example1.gr1"
                 ).read_text(encoding="utf-8")
 
 SMALL_SPECS = [

@@ -31,7 +31,7 @@ from mtdra.scenario.model import (
     load_scenario,
 )
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE1 = ROOT / "examples" / "paper_example1.yaml"
 INF = math.inf
 

@@ -18,7 +18,7 @@ from mtdra.spec import parse_spec
 from mtdra.spec.gr1spec import GR1Spec, Semantics
 from mtdra.symbolic import build_game
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 FORMATS = {"structuredslugs": (structuredslugs.export_spec, read_structuredslugs),
            "slugsin": (slugsin.export_spec, read_slugsin)}
 

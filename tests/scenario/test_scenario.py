@@ -24,7 +24,7 @@ from mtdra.scenario.model import (
 from mtdra.spec import parse_spec
 from mtdra.spec.gr1spec import Semantics
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 PAPER = ROOT / "examples" / "paper_example1.yaml"
 
 VALID = """\

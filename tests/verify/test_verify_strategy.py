@@ -544,7 +544,8 @@ def test_the_move_search_handles_one_hot_constraints_over_many_variables() -> No
 
 # --- memory ------------------------------------------------------------------------------
 
-HUB_TEXT = (Path(__file__).parent / "golden" / "hub.gr1").read_text(encoding="utf-8")
+HUB_TEXT = (Path(__file__).resolve().parents[1] / "golden" / "hub.gr1").read_text(
+    encoding="utf-8")
 HUB = parse_spec(HUB_TEXT, "hub.gr1")
 
 

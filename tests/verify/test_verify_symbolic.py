@@ -33,7 +33,7 @@ from mtdra.verify.strategy_check import check_strategy_file
 from mtdra.verify.strategy_file import read_strategy
 from mtdra.verify.symbolic_check import check_strategy_symbolically
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 HUB_TEXT = (ROOT / "tests" / "golden" / "hub.gr1").read_text(encoding="utf-8")
 
 

@@ -318,7 +318,7 @@ def test_a_fault_gives_its_exit_code_and_one_line(case: Case, specs: Path, tmp_p
 
 
 def _grid(tmp_path: Path, n: int) -> Path:
-    sys.path.append(str(Path(__file__).resolve().parent.parent))
+    sys.path.append(str(Path(__file__).resolve().parents[2]))
     import yaml
 
     from bench.instances import grid_scenario

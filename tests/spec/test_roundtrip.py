@@ -14,7 +14,7 @@ from spec_gen import exprs, specs
 from mtdra.errors import Span
 from mtdra.spec import ast, parse_text, print_expr, print_spec
 
-EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "paper_example1.gr1"
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "paper_example1.gr1"
 
 
 @settings(max_examples=300, deadline=None)

@@ -16,7 +16,7 @@ from mtdra.hybrid.geometry import Grid
 from mtdra.scenario.model import cell_label, load_scenario
 from mtdra.verify.run_check import check_run, check_run_dir
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 EXAMPLE1 = EXAMPLES / "paper_example1.yaml"
 
 # paper-notes.md, Fig. 3: the defender's cells and the attacker's cells the paper prints.

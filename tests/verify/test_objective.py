@@ -27,7 +27,7 @@ from mtdra.verify.report import ViolationKind
 from mtdra.verify.scenario_game import GameState, next_phase, over, scenario_realizable
 from mtdra.verify.strategy_check import check_strategy
 
-EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 NO_SWAP = (Capture.SAME_CELL, Capture.ADJACENT)
 MUTANTS = settings(max_examples=25, deadline=None,
                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])

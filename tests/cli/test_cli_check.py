@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "paper_example1.gr1"
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "paper_example1.gr1"
 
 
 def mtdra(*args: str | Path) -> subprocess.CompletedProcess[str]:

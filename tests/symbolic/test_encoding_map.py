@@ -70,7 +70,7 @@ def _mapped(onehot: dict[str, Any], integer_text: str, scenario: Scenario) -> di
 @given(scenario=scenarios(max_rows=3, max_cols=3, max_targets=2))
 def test_onehot_strategies_are_integer_strategies(scenario: Scenario) -> None:
     # The plain one-hot solve of two defenders with swap capture can take minutes even on
-    # 3 x 3 (tests/test_exclusive.py covers that case through the exclusive groups).
+    # 3 x 3 (tests/gr1/test_exclusive.py covers that case through the exclusive groups).
     assume(len(scenario.defenders) == 1 or scenario.rules.capture is not Capture.SWAP)
     onehot = synthesize(parse_spec(generate_onehot(scenario)), semantics=scenario.semantics)
     integer_text = generate_int(scenario)

@@ -23,7 +23,7 @@ from mtdra.verify.cli import main
 from mtdra.verify.report import ViolationKind
 from mtdra.verify.symbolic_check import check_symbolic_strategy
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 HUB_TEXT = (ROOT / "tests" / "golden" / "hub.gr1").read_text(encoding="utf-8")
 HUB = parse_spec(HUB_TEXT, "hub.gr1")
 

@@ -30,8 +30,8 @@ from mtdra.spec.ast import (
 )
 from mtdra.spec.gr1spec import GR1Spec, Variable
 
-ROOT = Path(__file__).resolve().parent.parent
-GOLDEN = Path(__file__).parent / "golden"
+ROOT = Path(__file__).resolve().parents[2]
+GOLDEN = Path(__file__).resolve().parents[1] / "golden"
 PAPER = ROOT / "examples" / "paper_example1.yaml"
 SUFFIX = {"structuredslugs": "structuredslugs", "slugsin": "slugsin", "smv": "smv",
           "tlsf": "tlsf"}

@@ -36,7 +36,7 @@ from mtdra.verify.report import ViolationKind
 from mtdra.verify.slugs_strategy import from_slugs, is_slugs_strategy
 from mtdra.verify.strategy_check import check_strategy
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 GOLDEN = ROOT / "tests" / "golden"
 PAPER_YAML = ROOT / "examples" / "paper_example1.yaml"
 HUB_TEXT = (GOLDEN / "hub.gr1").read_text(encoding="utf-8")
