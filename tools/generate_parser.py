@@ -1,9 +1,9 @@
 """Write ``mtdra/spec/lalr_parser.py``, lark's standalone LALR(1) parser of ``grammar/mtdra.lark``.
 
 The parser is generated ahead of time and committed, so that a run neither builds the parse
-tables (about 0.3 s) nor imports lark. Run this after every change of the grammar or of lark's
-version in ``requirements.lock``; ``tests/spec/test_parser_module.py`` fails until the committed
-file is the one this script writes.
+tables (which would slow every start) nor imports lark. Run this after every change of the
+grammar or of lark's version in ``requirements.lock``; a test of the parser runs this script
+with ``--check`` and fails until the committed file is the one this script writes.
 
 lark numbers the parser's tokens and states in an order that varies from run to run (it comes
 from sets of objects); the script renumbers both canonically (tokens by name, states in the

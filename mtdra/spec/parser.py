@@ -34,8 +34,8 @@ _TOKEN_TEXT = {
     "RSQB": "']'", "COMMA": "','", "COLON": "':'", "ENV": "'env'", "SYS": "'sys'",
     "ASSUME": "'assume'", "GUARANTEE": "'guarantee'", "FORALL": "'forall'", "EXISTS": "'exists'",
     "SPEC": "'spec'", "DEFINE": "'define'", "BOOL": "'bool'", "TRUE": "'true'",
-    "FALSE": "'false'", "NEXT": "'next'", "IN": "'in'", "IF": "'if'", "__ANON_0": "'..'",
-    "__ANON_1": "':='", "$END": "end of input",
+    "FALSE": "'false'", "NEXT": "'next'", "IN": "'in'", "IF": "'if'", "DOTDOT": "'..'",
+    "ASSIGN": "':='", "$END": "end of input",
 }
 
 NESTED_TOO_DEEPLY = "the specification is nested too deeply (Python's recursion limit)"
@@ -194,12 +194,6 @@ class _Builders:
 @cache
 def _parser() -> Any:
     return lalr_parser.Lark_StandAlone()  # type: ignore[no-untyped-call]
-
-
-def load_parser() -> None:
-    """Make the parser now (the benchmark runner calls this before any measured run);
-    ``parse_text`` does it on its first call."""
-    _parser()
 
 
 def _build(tree: Any) -> Any:
