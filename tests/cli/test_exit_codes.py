@@ -14,6 +14,7 @@ from pathlib import Path
 
 from gen import gr1_specs
 from hypothesis import HealthCheck, assume, given, settings
+from profiles import examples
 
 from mtdra.errors import SpecError
 from mtdra.spec import parse_spec, print_expr
@@ -48,7 +49,7 @@ def _synth(spec: Path, stdout: str) -> int:
     return process.wait(timeout=120)
 
 
-@settings(max_examples=15, deadline=None,
+@settings(max_examples=examples(15), deadline=None,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 @given(spec=gr1_specs())
 def test_the_exit_code_is_the_verdict_wherever_output_goes(spec: GR1Spec,

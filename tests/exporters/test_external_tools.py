@@ -19,14 +19,15 @@ from typing import Any
 import pytest
 from gen import gr1_specs
 from hypothesis import HealthCheck, given, settings
+from profiles import examples
 
 from mtdra.cli import main
 from mtdra.exporters import promela, smv_loop
+from mtdra.formats.strategy_file import read_strategy
 from mtdra.gr1 import synthesize
 from mtdra.inputs import load_spec_or_scenario
 from mtdra.spec.gr1spec import GR1Spec
 from mtdra.verify.strategy_check import check_strategy
-from mtdra.verify.strategy_file import read_strategy
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = ROOT / "examples" / "paper_example1.yaml"
@@ -128,7 +129,7 @@ def test_paper_example_closed_loop_is_proved_and_its_mutant_refuted(tmp_path: Pa
     assert _check_both(spec, mutant, tmp_path) == (False, False)
 
 
-@settings(max_examples=8, deadline=None,
+@settings(max_examples=examples(8), deadline=None,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 @given(spec=gr1_specs(max_env_bits=2, max_sys_bits=2, min_sys_liveness=1))
 def test_random_closed_loops_agree_with_the_verifier(spec: GR1Spec, tmp_path: Path) -> None:

@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 from gen import gr1_specs
 from hypothesis import HealthCheck, given, settings
+from profiles import examples
 
 from mtdra.cli import main
 from mtdra.exporters import slugsin, structuredslugs
@@ -45,7 +46,7 @@ def _same_game(a: GR1Spec, b: GR1Spec) -> None:
 
 
 @pytest.mark.parametrize("fmt", FORMATS)
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(60), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(spec=gr1_specs(max_env_bits=2, max_sys_bits=3))
 def test_round_trip_keeps_the_verdict_and_the_bdds(fmt: str, spec: GR1Spec) -> None:
     back = _round_trip(spec, fmt)

@@ -14,6 +14,7 @@ from typing import assert_never
 import pytest
 from gen import gr1_specs
 from hypothesis import HealthCheck, given, settings
+from profiles import examples
 
 from bench import omega_peer
 from mtdra.gr1.solver import solve
@@ -57,7 +58,7 @@ def omega_realizable(spec: GR1Spec, semantics: Semantics) -> bool:
 
 
 @pytest.mark.parametrize("semantics", [Semantics.MEALY, Semantics.MOORE])
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(150), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(data=gr1_specs(moore=True))
 def test_same_verdict_as_omega(semantics: Semantics, data: GR1Spec) -> None:
     spec = state_liveness(data)

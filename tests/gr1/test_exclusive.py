@@ -15,8 +15,10 @@ from pathlib import Path
 import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
+from profiles import examples
 from scenario_gen import scenarios
 
+from mtdra.formats.strategy_file import read_strategy
 from mtdra.gr1 import counterstrategy, solve, synthesize
 from mtdra.gr1.exclusive import (
     ExclusiveGroup,
@@ -35,7 +37,6 @@ from mtdra.spec.gr1spec import GR1Spec, InitMode, Kind, Semantics, Variable
 from mtdra.strategy import ExplicitStrategy
 from mtdra.verify.objective import check_objective
 from mtdra.verify.strategy_check import check_strategy
-from mtdra.verify.strategy_file import read_strategy
 from mtdra.verify.symbolic_check import check_strategy_symbolically, check_symbolic_strategy
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -49,7 +50,7 @@ def _plain_is_quick(scenario: Scenario) -> bool:
 
 SMALL_SCENARIOS = scenarios(max_rows=3, max_cols=3, max_targets=2).filter(_plain_is_quick)
 
-SLOW = settings(max_examples=40, deadline=None,
+SLOW = settings(max_examples=examples(40), deadline=None,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 
 

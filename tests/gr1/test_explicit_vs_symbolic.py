@@ -16,6 +16,7 @@ import pytest
 from gen import gr1_specs
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from profiles import examples
 
 from mtdra.gr1 import Solution, solve, synthesize
 from mtdra.gr1.solver import _Fixpoint
@@ -51,7 +52,7 @@ def _compare(spec: GR1Spec, semantics: Semantics, backend: str) -> None:
 
 @pytest.mark.parametrize("backend", BACKENDS)
 @pytest.mark.parametrize("semantics", list(Semantics), ids=lambda s: s.value)
-@settings(max_examples=600, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(600), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(data=st.data())
 def test_solvers_agree(data: st.DataObject, semantics: Semantics, backend: str) -> None:
     spec = data.draw(gr1_specs(moore=semantics is Semantics.MOORE), label="spec")
@@ -67,7 +68,7 @@ def _states(solution: Solution, node: Any) -> frozenset[tuple[tuple[str, bool], 
 
 
 @pytest.mark.parametrize("semantics", list(Semantics), ids=lambda s: s.value)
-@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(300), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(data=st.data())
 def test_skipping_the_repeated_z_iteration_changes_nothing(
     data: st.DataObject, semantics: Semantics
@@ -85,7 +86,7 @@ def test_skipping_the_repeated_z_iteration_changes_nothing(
 
 
 @pytest.mark.parametrize("semantics", list(Semantics), ids=lambda s: s.value)
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(40), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(data=st.data())
 def test_solvers_agree_on_larger_specs(data: st.DataObject, semantics: Semantics) -> None:
     spec = data.draw(
@@ -150,7 +151,7 @@ def _reachable(data: dict[str, Any]) -> set[int]:
     return seen
 
 
-@settings(max_examples=500, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(500), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(data=st.data())
 def test_the_checker_on_mutated_strategies(data: st.DataObject) -> None:
     """Mutate synthesized strategies at random (redirect transitions to states holding the same

@@ -14,6 +14,7 @@ import pytest
 from gen import gr1_specs
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from profiles import examples
 
 from mtdra.gr1 import Solution, initial_states, solve
 from mtdra.gr1.bulk import extract_table
@@ -173,7 +174,7 @@ def test_each_level_takes_priority_over_the_ones_below(text: str, semantics: Sem
     _both_ways(text, semantics, InitMode.FORALL_EXISTS, "cudd")
 
 
-@settings(max_examples=60, deadline=None,
+@settings(max_examples=examples(60), deadline=None,
           suppress_health_check=[HealthCheck.too_slow])
 @given(data=st.data(), semantics=st.sampled_from(list(Semantics)),
        init=st.sampled_from(list(InitMode)))
@@ -208,7 +209,7 @@ def test_states_too_wide_to_pack_are_walked() -> None:
     assert len(extract_module.extract(solution).states) > 0
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(rows=st.lists(st.lists(st.booleans(), min_size=8, max_size=8), min_size=4, max_size=4))
 def test_the_smallest_answers_keep_the_least_answer_of_each_state(
         rows: list[list[bool]]) -> None:

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from profiles import examples
 
 from mtdra.errors import SpecError
 from mtdra.gr1 import counterstrategy, env_fixpoint, extract, solve
@@ -285,7 +286,7 @@ def random_specs(draw: st.DrawFn) -> GR1Spec:
 
 
 @pytest.mark.parametrize("backend", BACKENDS)
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(spec_=random_specs(), semantics=st.sampled_from(list(Semantics)))
 def test_warm_start_duality_and_extraction_agree(
     backend: str, spec_: GR1Spec, semantics: Semantics

@@ -11,6 +11,7 @@ from typing import Any
 import pytest
 from gen import gr1_specs
 from hypothesis import HealthCheck, given, settings
+from profiles import examples
 
 from mtdra.commands.synth import SynthOptions, synth
 from mtdra.gr1 import dump_symbolic, extract, solve, strategy_relation, synthesize
@@ -242,7 +243,7 @@ def test_synth_command_writes_only_what_applies(tmp_path: Path) -> None:
     assert counter.read_text() == first
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(150), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(spec=gr1_specs())
 def test_the_fast_layout_is_what_json_dumps_writes(spec: GR1Spec) -> None:
     strategy = synthesize(spec)

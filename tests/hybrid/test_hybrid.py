@@ -8,6 +8,7 @@ import math
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from profiles import examples
 from scipy.integrate import solve_ivp
 
 from mtdra.cli import main
@@ -59,7 +60,7 @@ def _bilinear_flow(field_kind: str, start: tuple[float, float], t_end: float,
     return float(solution.y[0, -1]), float(solution.y[1, -1])
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(st.floats(0.3, 4.0), st.floats(0.3, 4.0), st.floats(0.2, 5.0), st.floats(10.0, 80.0),
        st.floats(0.05, 0.95), st.floats(0.05, 0.95), st.booleans())
 def test_funnel_exit_time_and_lateral_position_match_closed_forms(
@@ -89,7 +90,7 @@ def test_funnel_exit_time_and_lateral_position_match_closed_forms(
         assert (x, y) == (pytest.approx(w, abs=1e-9), pytest.approx(h / 2 + lateral, abs=1e-9))
 
 
-@settings(max_examples=20, deadline=None)
+@settings(max_examples=examples(20), deadline=None)
 @given(st.floats(0.3, 4.0), st.floats(0.3, 4.0), st.floats(0.2, 5.0), st.floats(0.05, 0.95),
        st.floats(0.05, 0.95), st.floats(0.1, 3.0))
 def test_hold_closed_form_is_the_bilinear_flow(w: float, h: float, vm: float, xi: float,

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from profiles import examples
 
 from mtdra.commands.reproduce import render
 from mtdra.scenario.matrix import (
@@ -253,7 +254,7 @@ def scenarios(draw: st.DrawFn) -> tuple[Scenario, float, float]:
     return scenario, alpha, beta
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(scenarios())
 def test_optimal_moves_equal_plain_loops(case: tuple[Scenario, float, float]) -> None:
     scenario, alpha, beta = case

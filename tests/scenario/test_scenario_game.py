@@ -13,6 +13,7 @@ from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, assume, given, settings
+from profiles import examples
 from scenario_gen import scenarios
 
 from mtdra.errors import InputError
@@ -166,7 +167,7 @@ def _compare_int(scenario: Scenario) -> None:
     assert winning == set(reference.winning), text
 
 
-SETTINGS = settings(max_examples=150, deadline=None,
+SETTINGS = settings(max_examples=examples(150), deadline=None,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 
 
@@ -176,7 +177,7 @@ def test_reference_equals_generate_and_solve(scenario: Scenario) -> None:
     _compare_int(scenario)
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(60), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(scenario=scenarios(captures=(Capture.SWAP,)))
 def test_reference_equals_generate_and_solve_under_swap(scenario: Scenario) -> None:
     _compare_int(scenario)
@@ -191,7 +192,7 @@ def test_swap_minimal_disagreement() -> None:
     assert realizable is False
 
 
-@settings(max_examples=80, deadline=None,
+@settings(max_examples=examples(80), deadline=None,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(scenario=scenarios(max_rows=3, max_cols=3, max_targets=2,
                           captures=(Capture.SAME_CELL, Capture.ADJACENT)))
@@ -209,7 +210,8 @@ def test_reference_equals_onehot_generate_and_solve(scenario: Scenario) -> None:
 
 
 def test_random_scenarios_cover_every_rule() -> None:
-    # Guard against a generator that never draws some option.
+    # Guard against a generator that never draws some option. A fixed count, whatever the
+    # hypothesis profile: the check needs that many draws, which are cheap.
     seen: set[tuple[str, object]] = set()
 
     @settings(max_examples=300, deadline=None, database=None,

@@ -12,6 +12,7 @@ from __future__ import annotations
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from profiles import examples
 from spec_gen import exprs, names
 
 from mtdra.errors import MtdraError
@@ -95,7 +96,7 @@ def _bound(expr: ast.Expr) -> ast.Bound:
 bounds = st.one_of(st.integers(-60, 60), exprs.map(_bound))
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(st.builds(ast.VarDecl, st.sampled_from(ast.Owner), st.lists(
     st.builds(ast.Declarator, names, st.lists(st.builds(ast.Dim, bounds, bounds), max_size=2)
               .map(tuple)), min_size=1, max_size=2).map(tuple),

@@ -11,6 +11,7 @@ from __future__ import annotations
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from profiles import examples
 
 from mtdra.errors import SpecError
 from mtdra.spec import ast
@@ -55,7 +56,7 @@ def _outcome(fn, *args):  # type: ignore[no-untyped-def]
         return "error", str(error), error.span
 
 
-@settings(max_examples=400, deadline=None)
+@settings(max_examples=examples(400), deadline=None)
 @given(expr=guards, env=bindings)
 def test_compiled_guard_matches_the_tree_walk(expr: ast.Expr, env: dict[str, int]) -> None:
     expected = _outcome(EXPANDER._eval_bool, expr, env)
@@ -64,7 +65,7 @@ def test_compiled_guard_matches_the_tree_walk(expr: ast.Expr, env: dict[str, int
     assert _outcome(EXPANDER.const_bool, expr, env) == expected
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=examples(300), deadline=None)
 @given(expr=ints, env=bindings)
 def test_compiled_index_matches_the_tree_walk(expr: ast.Expr, env: dict[str, int]) -> None:
     expected = _outcome(EXPANDER._eval_int, expr, env)

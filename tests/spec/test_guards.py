@@ -18,6 +18,7 @@ from typing import Any
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from profiles import examples
 
 from mtdra.errors import SpecError
 from mtdra.spec import ast, parse_spec, parse_text
@@ -123,7 +124,7 @@ def _outcome(text: str) -> tuple[Any, ...]:
     return ("values", tuple(evaluate(part.formula, val, {}) for val in VALUATIONS))
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=examples(300), deadline=None)
 @given(formula=formulas())
 def test_solved_guards_mean_what_the_surface_formula_means(formula: str) -> None:
     text = _spec_text(formula)
@@ -134,7 +135,7 @@ def test_solved_guards_mean_what_the_surface_formula_means(formula: str) -> None
     assert outcome[1] == tuple(_surface(surface, {}, val) for val in VALUATIONS)
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=examples(300), deadline=None)
 @given(formula=formulas())
 def test_solved_guards_give_the_outcome_of_the_binding_by_binding_expansion(
         formula: str) -> None:

@@ -21,6 +21,7 @@ from pathlib import Path
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from profiles import examples
 from spec_gen import KEYWORDS
 
 from mtdra.spec import Kind, SpecError, ast, check_text, parse_spec, parse_text, print_expr
@@ -113,13 +114,13 @@ def mutate(items: list[str], edits: list[tuple[str, float, str]]) -> list[str]:
     return items
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=examples(300), deadline=None)
 @given(st.binary(max_size=200))
 def test_random_bytes_raise_only_spec_errors(data: bytes) -> None:
     assert_only_spec_errors(data.decode("utf-8", errors="replace"))
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=examples(300), deadline=None)
 @given(st.text(max_size=60)
        | st.lists(st.sampled_from(VOCABULARY) | st.characters(), max_size=40).map("".join)
        | st.lists(st.sampled_from(VOCABULARY), max_size=30).map(" ".join))
@@ -127,7 +128,7 @@ def test_random_text_raises_only_spec_errors(text: str) -> None:
     assert_only_spec_errors(text)
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=examples(300), deadline=None)
 @given(st.sampled_from(SMALL_SPECS), _edits, st.booleans())
 def test_mutated_small_specs_raise_only_spec_errors(
         text: str, edits: list[tuple[str, float, str]], by_token: bool) -> None:
@@ -137,14 +138,14 @@ def test_mutated_small_specs_raise_only_spec_errors(
         assert_only_spec_errors("".join(mutate(list(text), edits)))
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=examples(300), deadline=None)
 @given(st.sampled_from(SMALL_SPECS), _word_edits)
 def test_small_specs_with_replaced_words_raise_only_spec_errors(
         text: str, edits: list[tuple[float, str]]) -> None:
     assert_only_spec_errors(" ".join(replace_words(tokens(text), edits)))
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=examples(25), deadline=None)
 @given(_edits, st.booleans())
 def test_mutated_paper_example_raises_only_spec_errors(
         edits: list[tuple[str, float, str]], by_token: bool) -> None:

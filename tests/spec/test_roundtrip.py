@@ -9,6 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from hypothesis import given, settings
+from profiles import examples
 from spec_gen import exprs, specs
 
 from mtdra.errors import Span
@@ -17,14 +18,14 @@ from mtdra.spec import ast, parse_text, print_expr, print_spec
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "paper_example1.gr1"
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=examples(300), deadline=None)
 @given(specs)
 def test_spec_round_trip(spec: ast.Spec) -> None:
     text = print_spec(spec)
     assert parse_text(text) == spec, text
 
 
-@settings(max_examples=400, deadline=None)
+@settings(max_examples=examples(400), deadline=None)
 @given(exprs)
 def test_expr_round_trip_and_canonical_text(expr: ast.Expr) -> None:
     text = print_expr(expr)

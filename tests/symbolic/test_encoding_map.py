@@ -8,6 +8,7 @@ import json
 from typing import Any
 
 from hypothesis import HealthCheck, assume, given, settings
+from profiles import examples
 from scenario_gen import scenarios
 
 from mtdra.gr1 import synthesize
@@ -65,7 +66,7 @@ def _mapped(onehot: dict[str, Any], integer_text: str, scenario: Scenario) -> di
             "variables": variables, "states": states, "transitions": transitions}
 
 
-@settings(max_examples=80, deadline=None,
+@settings(max_examples=examples(80), deadline=None,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(scenario=scenarios(max_rows=3, max_cols=3, max_targets=2))
 def test_onehot_strategies_are_integer_strategies(scenario: Scenario) -> None:

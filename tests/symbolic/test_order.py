@@ -6,6 +6,7 @@ from __future__ import annotations
 from gen import gr1_specs
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from profiles import examples
 from scenario_gen import scenarios
 
 from mtdra.gr1 import solve
@@ -94,13 +95,13 @@ def _same_result(spec: GR1Spec, semantics: Semantics) -> None:
     assert results[0] == results[1]
 
 
-@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(25), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(scenario=scenarios(max_rows=4, max_cols=4, max_targets=2))
 def test_related_order_gives_the_same_strategy_on_scenarios(scenario: Scenario) -> None:
     _same_result(parse_spec(generate(scenario)), scenario.semantics)
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(40), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(data=st.data(), semantics=st.sampled_from(list(Semantics)))
 def test_related_order_gives_the_same_strategy_on_random_specs(
     data: st.DataObject, semantics: Semantics

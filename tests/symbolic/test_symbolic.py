@@ -11,6 +11,7 @@ from typing import Any
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from profiles import examples
 
 from mtdra.errors import InputError, SpecError
 from mtdra.spec.ast import (
@@ -118,7 +119,7 @@ formulas = st.recursive(
 
 
 @pytest.mark.parametrize("backend", BACKENDS)
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(formula=formulas)
 def test_compiler_agrees_with_evaluation_on_every_valuation(backend: str, formula: Expr) -> None:
     table = table_for(backend)
@@ -133,7 +134,7 @@ def test_compiler_agrees_with_evaluation_on_every_valuation(backend: str, formul
     assert (compiled & in_domain) == expected
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(op=st.sampled_from(list(CmpOp)),
        sides=st.tuples(*[st.lists(st.one_of(st.none(), st.integers(-3, 3)), min_size=8,
                                   max_size=8)] * 2))

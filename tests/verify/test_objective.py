@@ -13,6 +13,7 @@ from typing import Any
 import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
+from profiles import examples
 from scenario_gen import scenarios
 
 from mtdra.errors import InputError
@@ -29,9 +30,9 @@ from mtdra.verify.strategy_check import check_strategy
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 NO_SWAP = (Capture.SAME_CELL, Capture.ADJACENT)
-MUTANTS = settings(max_examples=25, deadline=None,
+MUTANTS = settings(max_examples=examples(25), deadline=None,
                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
-SETTINGS = settings(max_examples=60, deadline=None,
+SETTINGS = settings(max_examples=examples(60), deadline=None,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 
 
@@ -82,7 +83,7 @@ def test_synthesized_strategies_meet_the_objective(scenario: Scenario) -> None:
     assert result.ok, result.report()
 
 
-@settings(max_examples=25, deadline=None,
+@settings(max_examples=examples(25), deadline=None,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(scenario=scenarios(max_rows=3, max_cols=3, max_targets=2, captures=NO_SWAP))
 def test_synthesized_onehot_strategies_meet_the_objective(scenario: Scenario) -> None:
@@ -93,7 +94,7 @@ def test_synthesized_onehot_strategies_meet_the_objective(scenario: Scenario) ->
     assert result.ok, result.report()
 
 
-@settings(max_examples=30, deadline=None,
+@settings(max_examples=examples(30), deadline=None,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(scenario=scenarios(max_rows=3, max_cols=3, captures=(Capture.SWAP,)))
 def test_synthesized_swap_strategies_meet_the_objective(scenario: Scenario) -> None:

@@ -8,12 +8,13 @@ import math
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from profiles import examples
 from run_gen import PathCase, checker_input, one_vehicle, path_cases
 
 from mtdra.hybrid import ControllerOptions, FieldKind, Grid, sample, simulate_paths
 from mtdra.verify.run_check import check_run
 
-PROPERTY = settings(max_examples=60, deadline=None,
+PROPERTY = settings(max_examples=examples(60), deadline=None,
                     suppress_health_check=[HealthCheck.too_slow])
 
 
@@ -28,7 +29,7 @@ def test_funnel_runs_pass_the_checker(case: PathCase, theta: float, synchronized
     assert result.crossings == moves
 
 
-@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(15), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(path_cases(max_len=6), st.booleans())
 def test_target_field_runs_pass_the_checker(case: PathCase, synchronized: bool) -> None:
     run = simulate_paths(case.grid, one_vehicle(case),

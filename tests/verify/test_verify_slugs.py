@@ -21,10 +21,11 @@ import pytest
 from gen import gr1_specs
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
+from profiles import examples
 
 from mtdra.errors import InputError
-from mtdra.exporters.slugs_names import bit_names, to_slugs
 from mtdra.exporters.slugsin import export_spec
+from mtdra.formats.slugs_names import bit_names, to_slugs
 from mtdra.gr1 import synthesize
 from mtdra.scenario.generate import generate_int
 from mtdra.scenario.model import load_scenario
@@ -224,7 +225,7 @@ def test_cli_verifies_a_slugs_file_against_a_spec(
 # --- random specs -----------------------------------------------------------------------
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(150), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(data=st.data())
 def test_our_strategies_in_slugs_format_are_verified_and_mutants_are_not(
     data: st.DataObject,
@@ -257,7 +258,7 @@ SLUGS = os.environ.get("SLUGS")
 
 @pytest.mark.skipif(SLUGS is None or shutil.which(SLUGS) is None,
                     reason="SLUGS does not name a Slugs binary (users build it themselves)")
-@settings(max_examples=int(os.environ.get("SLUGS_EXAMPLES", "60")), deadline=None,
+@settings(max_examples=int(os.environ.get("SLUGS_EXAMPLES", examples(60))), deadline=None,
           suppress_health_check=[HealthCheck.too_slow])
 @given(data=st.data())
 def test_real_slugs_strategies_for_random_specs_are_verified(

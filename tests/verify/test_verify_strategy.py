@@ -15,6 +15,7 @@ import pytest
 from gen import gr1_specs
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from profiles import examples
 
 from mtdra.errors import InputError
 from mtdra.gr1 import synthesize
@@ -482,7 +483,7 @@ def test_cli_reports_bad_input_with_exit_2(
 # --- the graph algorithms ---------------------------------------------------------------
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(st.integers(1, 9).flatmap(
     lambda n: st.lists(st.tuples(st.integers(0, n - 1), st.integers(0, n - 1)), max_size=20)
     .map(lambda edges: (n, edges))))
@@ -510,7 +511,7 @@ def test_strongly_connected_components_match_networkx(graph: tuple[int, list[Any
 # --- the search for legal moves ---------------------------------------------------------
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=examples(300), deadline=None)
 @given(st.data())
 def test_the_move_search_equals_filtering_every_valuation(data: st.DataObject) -> None:
     spec = data.draw(gr1_specs(), label="spec")

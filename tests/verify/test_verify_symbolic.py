@@ -19,8 +19,10 @@ import pytest
 from gen import gr1_specs
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
+from profiles import examples
 from test_verify_strategy import merge_memory
 
+from mtdra.formats.strategy_file import read_strategy
 from mtdra.gr1 import synthesize
 from mtdra.scenario.generate import generate_onehot
 from mtdra.scenario.model import load_scenario
@@ -30,7 +32,6 @@ from mtdra.verify.cli import main
 from mtdra.verify.evaluate import holds
 from mtdra.verify.report import CheckResult, ViolationKind
 from mtdra.verify.strategy_check import check_strategy_file
-from mtdra.verify.strategy_file import read_strategy
 from mtdra.verify.symbolic_check import check_strategy_symbolically
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -120,7 +121,7 @@ def mutate(data: dict[str, Any], spec: GR1Spec, draw: st.DataObject,
     return mutant
 
 
-@settings(max_examples=600, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(600), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(data=st.data(), starve=st.booleans())
 def test_symbolic_and_explicit_modes_agree(data: st.DataObject, starve: bool) -> None:
     semantics = data.draw(st.sampled_from(Semantics), label="semantics")

@@ -13,6 +13,7 @@ import pytest
 from gen import gr1_specs
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from profiles import examples
 
 from mtdra.errors import InputError
 from mtdra.gr1 import dump_symbolic, solve
@@ -148,7 +149,7 @@ def test_bdd_json_walks_bdds_deeper_than_pythons_recursion_limit(tmp_path: Path)
     assert again.load(str(copy))["chain"] == bdd.copy(chain, again)
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(60), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(spec=gr1_specs(), backend=st.sampled_from(["cudd", "autoref"]))
 def test_bdd_json_of_random_strategies_is_dds_dump_renumbered(spec: GR1Spec,
                                                               backend: str) -> None:
@@ -237,7 +238,7 @@ def test_a_variables_file_that_does_not_fit_the_spec(
     assert caught.value.message.startswith(message), caught.value.message
 
 
-@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(120), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(data=st.data())
 def test_symbolic_strategies_of_random_specs_are_verified(
     data: st.DataObject, tmp_path_factory: pytest.TempPathFactory
