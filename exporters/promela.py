@@ -23,6 +23,8 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 
 from mtdra.exporters.common import ExportError, is_int_term, push_next
+from mtdra.formats.strategy_file import StrategyFile
+from mtdra.formats.values import Value
 from mtdra.spec.ast import (
     Arith,
     Binary,
@@ -37,7 +39,6 @@ from mtdra.spec.ast import (
     Not,
 )
 from mtdra.spec.gr1spec import GR1Spec, InitMode, Variable
-from mtdra.verify.strategy_file import StrategyFile
 
 CMPOP_SYMBOLS = {CmpOp.EQ: "==", CmpOp.NE: "!=", CmpOp.LT: "<", CmpOp.LE: "<=", CmpOp.GT: ">",
                  CmpOp.GE: ">="}
@@ -49,7 +50,6 @@ RESERVED = frozenset({
     "unsigned", "xr", "xs", "ltl", "select", "local", "show", "inline", "np_", "s", "dead",
     "loop", "live", "X", "U", "V"})
 BINOP_SYMBOLS = {BinOp.OR: "||", BinOp.AND: "&&"}
-Value = bool | int
 
 
 def promela_name(name: str) -> str:

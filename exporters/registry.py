@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+from mtdra.formats.strategy_file import StrategyFile
 from mtdra.spec.gr1spec import GR1Spec
-from mtdra.verify.strategy_file import StrategyFile
 
 
 def spec_exporters() -> dict[str, Callable[[GR1Spec], str]]:

@@ -8,7 +8,7 @@ per line; ``*_TRANS`` lines become ``G φ``, ``*_LIVENESS`` lines ``G F φ``.
 
 In ``slugsin``, bits named ``x@0.lo.hi``, ``x@1``, ... are read back as one integer ``x`` with
 domain ``lo..hi``, and a bit is written as a condition on ``x`` (a ``define``); each memory buffer
-slot becomes a ``define``. Names go through :func:`mtdra.exporters.slugs_names.from_slugs`.
+slot becomes a ``define``. Names go through :func:`mtdra.formats.slugs_names.from_slugs`.
 
 Every problem is a ``SlugsImportError`` (a ``SpecError``) at ``file:line:col``. The result is
 DSL text that our checker accepts (it is checked before it is returned).
@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from mtdra.errors import Span, SpecError
-from mtdra.exporters.slugs_names import from_slugs, parse_bit
+from mtdra.formats.slugs_names import from_slugs, parse_bit
 from mtdra.spec import ast, parse_spec, print_expr
 
 SECTIONS = ("INPUT", "OUTPUT", "ENV_INIT", "SYS_INIT", "ENV_TRANS", "SYS_TRANS",

@@ -3,7 +3,7 @@
 Format: Slugs' ``doc/input_formats.md`` (section "slugsin") and the output of its
 ``compiler.py``: only Boolean variables; formulas in prefix notation with ``! & | ^``, ``0 1``,
 primed bits ``b'`` and memory buffers ``$ n ... ? i``. Integers are encoded by bits of
-``x - lo`` named as in :mod:`mtdra.exporters.slugs_names`. As ``compiler.py`` does, the domain of
+``x - lo`` named as in :mod:`mtdra.formats.slugs_names`. As ``compiler.py`` does, the domain of
 an input is written into ENV_INIT (current) and ENV_TRANS (next), that of an output into
 SYS_INIT and SYS_TRANS, each after a ``## Variable limits`` comment; a domain of 2**k values
 needs none.
@@ -15,8 +15,8 @@ from typing import assert_never
 
 from mtdra.exporters.circuit import Circuit
 from mtdra.exporters.common import ExportError, is_int_term, linear_form, push_next, subtract
-from mtdra.exporters.slugs_names import bit_names, to_slugs
 from mtdra.exporters.structuredslugs import section_parts
+from mtdra.formats.slugs_names import bit_names, to_slugs
 from mtdra.spec.ast import (
     Binary,
     BinOp,

@@ -24,10 +24,9 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 
 from mtdra.exporters.smv import conjunction, declaration, history, smv_name
+from mtdra.formats.strategy_file import StrategyFile
+from mtdra.formats.values import Value
 from mtdra.spec.gr1spec import GR1Spec, InitMode, Variable
-from mtdra.verify.strategy_file import StrategyFile
-
-Value = bool | int
 
 
 def value_text(value: Value) -> str:

@@ -10,7 +10,7 @@ Slugs' compiler has no subtraction and no negative numerals, so every comparison
 brought to the form ``Σ plus + k1 op Σ minus + k2`` with nonnegative ``k1, k2`` (the same
 comparison over unbounded integers, which is also how Slugs computes: its adders widen).
 Negative domain bounds cannot be written and raise ``ExportError``.
-Formulas are fully parenthesized; names are mangled by :mod:`mtdra.exporters.slugs_names`.
+Formulas are fully parenthesized; names are mangled by :mod:`mtdra.formats.slugs_names`.
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ from mtdra.exporters.common import (
     push_next,
     subtract,
 )
-from mtdra.exporters.slugs_names import to_slugs
+from mtdra.formats.slugs_names import to_slugs
 from mtdra.spec.ast import (
     Arith,
     Binary,

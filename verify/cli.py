@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import NoReturn, TypeVar
 
 from mtdra.errors import InputError, MtdraError
+from mtdra.formats.strategy_file import SYMBOLIC_FORMAT, read_spec_source
 from mtdra.process import VersionAction, add_debug_option, run_program
 from mtdra.readers import parse_json
 from mtdra.resources import Progress, add_limit_options, limits
@@ -33,7 +34,6 @@ from mtdra.verify.report import CheckResult
 from mtdra.verify.slugs_strategy import from_slugs, is_slugs_strategy
 from mtdra.verify.strategy_check import EXPLICIT_LIMIT, check_strategy
 from mtdra.verify.strategy_check import Progress as ProgressCallback
-from mtdra.verify.strategy_file import SYMBOLIC_FORMAT, read_spec_source
 
 EXIT_VERIFIED = 0
 EXIT_VIOLATED = 1
@@ -195,7 +195,7 @@ def _check(data: object, spec: GR1Spec, symbolic: bool, max_states: int = EXPLIC
     if not symbolic:
         return check_strategy(data, spec, max_states, progress)
     # Imported here: the BDD library loads only when asked for.
-    from mtdra.verify.strategy_file import read_strategy
+    from mtdra.formats.strategy_file import read_strategy
     from mtdra.verify.symbolic_check import check_strategy_symbolically
 
     return check_strategy_symbolically(read_strategy(data, spec), spec)

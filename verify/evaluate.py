@@ -23,6 +23,7 @@ from functools import lru_cache
 from typing import assert_never
 
 from mtdra.errors import SpecError
+from mtdra.formats.values import Value
 from mtdra.spec.ast import (
     Arith,
     ArithOp,
@@ -43,7 +44,6 @@ from mtdra.spec.ast import (
     Until,
 )
 
-Value = bool | int
 Valuation = Mapping[str, Value]
 Evaluator = Callable[[Valuation, Valuation], Value]
 """A compiled formula: ``evaluator(current, following)``."""

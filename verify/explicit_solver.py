@@ -25,9 +25,10 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 from mtdra.errors import SpecError
+from mtdra.formats.values import Value
 from mtdra.spec.ast import BoolConst, Expr
 from mtdra.spec.gr1spec import GR1Spec, InitMode, Semantics
-from mtdra.verify.evaluate import Valuation, Value, compile_formula, holds, names_read
+from mtdra.verify.evaluate import Valuation, compile_formula, holds, names_read
 from mtdra.verify.valuations import all_valuations
 
 _TRUE = BoolConst(True)

@@ -25,6 +25,8 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 from mtdra.errors import InputError
+from mtdra.formats.strategy_file import json_array, json_object, read_spec_source
+from mtdra.formats.values import Value
 from mtdra.scenario.model import Capture, Cell, Scenario, cell_label
 from mtdra.spec.gr1spec import Semantics
 from mtdra.verify.graph import shortest_path, strongly_connected_components
@@ -38,9 +40,6 @@ from mtdra.verify.scenario_game import (
     next_phase,
     over,
 )
-from mtdra.verify.strategy_file import json_array, json_object, read_spec_source
-
-Value = bool | int
 
 
 @dataclass(frozen=True)

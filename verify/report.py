@@ -13,8 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import Enum
 
-from mtdra.verify.evaluate import Value
-from mtdra.verify.valuations import format_value
+from mtdra.formats.values import Value, format_value
 
 Pairs = tuple[tuple[str, Value], ...]
 

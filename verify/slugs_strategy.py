@@ -29,11 +29,12 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from mtdra.errors import InputError
-from mtdra.exporters.slugs_names import bit_names, to_slugs
+from mtdra.formats.slugs_names import bit_names, to_slugs
+from mtdra.formats.strategy_file import json_array, json_object, show_json, variable_record
+from mtdra.formats.values import Value
 from mtdra.spec.ast import Side
 from mtdra.spec.gr1spec import GR1Spec, InitMode, Kind, Semantics, Variable
-from mtdra.verify.evaluate import Value, holds
-from mtdra.verify.strategy_file import json_array, json_object, show_json, variable_record
+from mtdra.verify.evaluate import holds
 
 
 def is_slugs_strategy(data: object) -> bool:

@@ -29,20 +29,20 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 from mtdra.errors import InputError
+from mtdra.formats.strategy_file import StrategyFile, StrategyState, read_strategy
+from mtdra.formats.values import Value
 from mtdra.spec.ast import BoolConst, Next, Side
 from mtdra.spec.gr1spec import GR1Part, GR1Spec, InitMode, Kind, Semantics
 from mtdra.verify.evaluate import (
     EvaluationError,
     Evaluator,
     Valuation,
-    Value,
     compile_formula,
     compile_partial,
     holds,
 )
 from mtdra.verify.graph import shortest_path, strongly_connected_components
 from mtdra.verify.report import CheckResult, Counterexample, Pairs, TraceStep, ViolationKind
-from mtdra.verify.strategy_file import StrategyFile, StrategyState, read_strategy
 from mtdra.verify.valuations import (
     format_valuation,
     part_label,

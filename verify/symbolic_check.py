@@ -3,7 +3,7 @@ BDDs.
 
 For games whose product is too large to walk state by state. The strategy is either a strategy.json
 (or a Slugs strategy read as one), whose states are numbered by extra BDD bits, or a symbolic
-strategy written by ``mtdra synth --symbolic`` (read by ``mtdra.verify.strategy_file``), whose goal
+strategy written by ``mtdra synth --symbolic`` (read by ``mtdra.formats.strategy_file``), whose goal
 memory takes the extra bits. Either way the product is a set of initial states ``I`` and a relation
 ``R`` over (tag, values) and (tag', values'), where the tag is the strategy state or memory. Every
 formula of the spec is turned into BDDs here, by this module's own translation (it shares nothing
@@ -36,6 +36,8 @@ from typing import Any, assert_never
 from dd import cudd
 
 from mtdra.errors import InputError
+from mtdra.formats.strategy_file import SYMBOLIC_FORMAT, StrategyFile, json_choice
+from mtdra.formats.values import Value
 from mtdra.resources import bdd_memory_limit
 from mtdra.spec.ast import (
     Arith,
@@ -58,9 +60,7 @@ from mtdra.spec.ast import (
     Until,
 )
 from mtdra.spec.gr1spec import GR1Part, GR1Spec, InitMode, Kind, Semantics, Variable
-from mtdra.verify.evaluate import Value
 from mtdra.verify.report import CheckResult, Counterexample, TraceStep, ViolationKind
-from mtdra.verify.strategy_file import SYMBOLIC_FORMAT, StrategyFile, json_choice
 from mtdra.verify.valuations import format_valuation, part_label
 
 Function = Any

@@ -10,9 +10,10 @@ from __future__ import annotations
 import itertools
 from collections.abc import Iterable, Sequence
 
+from mtdra.formats.values import Value, format_value
 from mtdra.spec.ast import Expr, Side
 from mtdra.spec.gr1spec import GR1Part, GR1Spec, Variable
-from mtdra.verify.evaluate import EvaluationError, Partial, Valuation, Value, compile_partial
+from mtdra.verify.evaluate import EvaluationError, Partial, Valuation, compile_partial
 
 
 def domain(variable: Variable) -> tuple[Value, ...]:
@@ -20,13 +21,6 @@ def domain(variable: Variable) -> tuple[Value, ...]:
     if variable.is_bool:
         return (False, True)
     return tuple(range(variable.lo, variable.hi + 1))
-
-
-def in_domain(variable: Variable, value: object) -> bool:
-    """Whether ``value`` (as read from JSON, say) is a value of ``variable``'s type and domain."""
-    if variable.is_bool:
-        return type(value) is bool
-    return type(value) is int and variable.lo <= value <= variable.hi
 
 
 def all_valuations(variables: Sequence[Variable]) -> tuple[dict[str, Value], ...]:
@@ -88,12 +82,6 @@ def search_valuations(
 
     search(0, list(range(len(parts))))
     return found
-
-
-def format_value(value: Value) -> str:
-    if type(value) is bool:
-        return "true" if value else "false"
-    return str(value)
 
 
 def format_valuation(valuation: Valuation, names: Iterable[str] | None = None) -> str:

@@ -57,8 +57,8 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _strategy_export(args: argparse.Namespace, exporters: dict[str, Any]) -> str:
+    from mtdra.formats.strategy_file import read_spec_source, read_strategy
     from mtdra.spec import load_spec, parse_spec, read_source
-    from mtdra.verify.strategy_file import read_spec_source, read_strategy
 
     if args.format not in exporters:
         raise InputError(f"--format {args.format} is for specs, not strategies",

@@ -11,7 +11,7 @@ from mtdra.cli import main
 from mtdra.exporters import promela, slugsin, smv, structuredslugs, tlsf
 from mtdra.exporters.common import ExportError
 from mtdra.exporters.registry import SPEC_FORMATS, spec_exporters
-from mtdra.exporters.slugs_names import from_slugs, to_slugs
+from mtdra.formats.slugs_names import from_slugs, to_slugs
 from mtdra.inputs import load_spec_or_scenario
 from mtdra.spec.ast import (
     Arith,

@@ -23,11 +23,11 @@ from profiles import examples
 
 from mtdra.cli import main
 from mtdra.exporters import promela, smv_loop
+from mtdra.formats.strategy_file import read_strategy
 from mtdra.gr1 import synthesize
 from mtdra.inputs import load_spec_or_scenario
 from mtdra.spec.gr1spec import GR1Spec
 from mtdra.verify.strategy_check import check_strategy
-from mtdra.verify.strategy_file import read_strategy
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = ROOT / "examples" / "paper_example1.yaml"

@@ -18,6 +18,7 @@ from hypothesis import strategies as st
 from profiles import examples
 from scenario_gen import scenarios
 
+from mtdra.formats.strategy_file import read_strategy
 from mtdra.gr1 import counterstrategy, solve, synthesize
 from mtdra.gr1.exclusive import (
     ExclusiveGroup,
@@ -36,7 +37,6 @@ from mtdra.spec.gr1spec import GR1Spec, InitMode, Kind, Semantics, Variable
 from mtdra.strategy import ExplicitStrategy
 from mtdra.verify.objective import check_objective
 from mtdra.verify.strategy_check import check_strategy
-from mtdra.verify.strategy_file import read_strategy
 from mtdra.verify.symbolic_check import check_strategy_symbolically, check_symbolic_strategy
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -24,8 +24,8 @@ from hypothesis import strategies as st
 from profiles import examples
 
 from mtdra.errors import InputError
-from mtdra.exporters.slugs_names import bit_names, to_slugs
 from mtdra.exporters.slugsin import export_spec
+from mtdra.formats.slugs_names import bit_names, to_slugs
 from mtdra.gr1 import synthesize
 from mtdra.scenario.generate import generate_int
 from mtdra.scenario.model import load_scenario

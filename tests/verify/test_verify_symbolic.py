@@ -22,6 +22,7 @@ from hypothesis import strategies as st
 from profiles import examples
 from test_verify_strategy import merge_memory
 
+from mtdra.formats.strategy_file import read_strategy
 from mtdra.gr1 import synthesize
 from mtdra.scenario.generate import generate_onehot
 from mtdra.scenario.model import load_scenario
@@ -31,7 +32,6 @@ from mtdra.verify.cli import main
 from mtdra.verify.evaluate import holds
 from mtdra.verify.report import CheckResult, ViolationKind
 from mtdra.verify.strategy_check import check_strategy_file
-from mtdra.verify.strategy_file import read_strategy
 from mtdra.verify.symbolic_check import check_strategy_symbolically
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -1,10 +1,11 @@
 """Reading strategy.json (version 1) into checked, typed records, with key paths in errors.
 
-The verifier reads the file on its own terms and does not use ``mtdra.strategy``. Everything a
-strategy file states about the spec must agree with the spec it is checked against: the
-variables (names, owners, types, domains, order), the goals (the system liveness parts in spec
-order). Values must lie in their domains, ids must resolve, the target of a transition must
-hold the transition's inputs, and there is at most one transition per (state, inputs).
+The verifier and the closed-loop exporters read the file with this module, on its own terms:
+it does not use ``mtdra.strategy``, which writes the file. Everything a strategy file states
+about the spec must agree with the spec it is checked against: the variables (names, owners,
+types, domains, order), the goals (the system liveness parts in spec order). Values must lie
+in their domains, ids must resolve, the target of a transition must hold the transition's
+inputs, and there is at most one transition per (state, inputs).
 
 Errors are ``InputError`` whose message starts with the JSON key path of the offending value,
 e.g. ``states[3].values.p: 7 outside 0..5``.
@@ -18,10 +19,9 @@ from dataclasses import dataclass
 from typing import TypeVar
 
 from mtdra.errors import InputError
+from mtdra.formats.values import Value, format_value, in_domain
 from mtdra.spec.ast import Side
 from mtdra.spec.gr1spec import GR1Spec, InitMode, Kind, Semantics, Variable
-from mtdra.verify.evaluate import Value
-from mtdra.verify.valuations import format_value, in_domain
 
 _Choice = TypeVar("_Choice", Semantics, InitMode)
 
