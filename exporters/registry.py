@@ -1,4 +1,9 @@
-"""The formats that ``mtdra export`` and ``mtdra import`` know, by name."""
+"""The formats that ``mtdra export`` and ``mtdra import`` know, by name.
+
+Each table imports its format modules when it is asked for, not when this module is imported:
+a format is chosen on demand, and loading this module for the names alone (``SPEC_FORMATS`` and
+``STRATEGY_FORMATS``, which ``mtdra export`` offers) loads no exporter.
+"""
 
 from __future__ import annotations
 
@@ -17,7 +22,8 @@ def spec_exporters() -> dict[str, Callable[[GR1Spec], str]]:
 
 
 def strategy_exporters() -> dict[str, Callable[[GR1Spec, StrategyFile], str]]:
-    """Exporters of the closed loop of a strategy (its spec and its JSON object)."""
+    """Exporters of the closed loop of a strategy (its spec, and the strategy as
+    ``mtdra.formats.strategy_file`` reads it)."""
     from mtdra.exporters import promela, smv_loop
 
     return {"smv": smv_loop.export_closed_loop, "promela": promela.export_closed_loop}

@@ -24,12 +24,14 @@ from pathlib import Path
 from typing import NoReturn, TypeVar
 
 from mtdra.errors import InputError, MtdraError
-from mtdra.formats.strategy_file import SYMBOLIC_FORMAT, read_spec_source
+from mtdra.formats.strategy_file import SYMBOLIC_FORMAT, read_spec_source, read_strategy
 from mtdra.process import VersionAction, add_debug_option, run_program
 from mtdra.readers import parse_json
 from mtdra.resources import Progress, add_limit_options, limits
+from mtdra.scenario.model import load_scenario
+from mtdra.spec import load_spec, parse_spec
 from mtdra.spec.gr1spec import GR1Spec, InitMode
-from mtdra.verify.objective import ObjectiveResult, check_objective
+from mtdra.verify.objective import check_objective
 from mtdra.verify.report import CheckResult
 from mtdra.verify.slugs_strategy import from_slugs, is_slugs_strategy
 from mtdra.verify.strategy_check import EXPLICIT_LIMIT, check_strategy
@@ -104,8 +106,6 @@ def _run(args: argparse.Namespace) -> int:
         else:
             sys.stdout.write(result.report() + "\n")
         return EXIT_VERIFIED if result.ok else EXIT_VIOLATED
-    from mtdra.scenario.model import load_scenario
-
     scenario = load_scenario(Path(scenario_path))
     objective = _located(lambda: check_objective(data, scenario), where)
     ok = result.ok and objective.ok
@@ -157,7 +157,7 @@ def load_strategy(
         if spec_path is None:
             raise InputError("a Slugs strategy holds no spec; pass --spec SPEC").located(
                 where, None)
-        spec = _read_spec_file(spec_path)
+        spec = load_spec(spec_path)
         data = _located(
             lambda: from_slugs(data, spec, spec.source, str(spec_path), slugs_init), where)
         return data, spec
@@ -172,6 +172,7 @@ def _print(verdict: object, as_json: bool) -> None:
 
 def _check_symbolic_file(meta: dict[str, object], meta_path: Path, spec: GR1Spec
                          ) -> CheckResult:
+    # Imported here: the symbolic mode's module loads dd (see _check).
     from mtdra.verify.symbolic_check import check_symbolic_strategy
 
     name = meta.get("bdd_file")
@@ -194,20 +195,11 @@ def _check(data: object, spec: GR1Spec, symbolic: bool, max_states: int = EXPLIC
            progress: ProgressCallback | None = None) -> CheckResult:
     if not symbolic:
         return check_strategy(data, spec, max_states, progress)
-    # Imported here: the BDD library loads only when asked for.
-    from mtdra.formats.strategy_file import read_strategy
+    # Imported here: the symbolic mode's module loads dd, which only --symbolic needs (and
+    # which the explicit check must not load, see tests/cli/test_independence.py).
     from mtdra.verify.symbolic_check import check_strategy_symbolically
 
     return check_strategy_symbolically(read_strategy(data, spec), spec)
-
-
-def verify_objective_file(strategy_path: Path, scenario_path: Path) -> ObjectiveResult:
-    """Load a strategy file and a scenario and check the scenario's objective."""
-    from mtdra.scenario.model import load_scenario
-
-    scenario = load_scenario(scenario_path)
-    data, _ = load_strategy(strategy_path)
-    return _located(lambda: check_objective(data, scenario), str(strategy_path))
 
 
 def verify_file(strategy_path: Path, spec_path: Path | None = None) -> CheckResult:
@@ -216,20 +208,11 @@ def verify_file(strategy_path: Path, spec_path: Path | None = None) -> CheckResu
     return _located(lambda: check_strategy(data, spec), str(strategy_path))
 
 
-def _read_spec_file(path: Path) -> GR1Spec:
-    # The parser comes from mtdra.spec, which knows nothing of the solver.
-    from mtdra.spec import load_spec
-
-    return load_spec(path)
-
-
 def _load_spec(data: object, spec_path: Path | None, where: str) -> GR1Spec:
     """The spec given by ``--spec``, else the one the strategy file (ours, explicit or
     symbolic) embeds."""
-    from mtdra.spec import parse_spec
-
     if spec_path is not None:
-        return _read_spec_file(spec_path)
+        return load_spec(spec_path)
     if isinstance(data, dict) and data.get("format") == SYMBOLIC_FORMAT:
         block = data.get("spec")
         text = block.get("text") if isinstance(block, dict) else None

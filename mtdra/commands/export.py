@@ -3,8 +3,8 @@
 ``mtdra export SPEC_OR_SCENARIO --format structuredslugs|slugsin|smv|tlsf [-o FILE]``;
 ``mtdra export STRATEGY.json --format smv|promela [--spec SPEC] [-o FILE]`` (the spec is taken
 from the strategy's ``spec.text`` unless ``--spec`` is given). Exit 0 on success, 2 on bad input
-or a spec the format cannot express. The exporters live in the top-level package ``exporters``,
-imported here only when the command runs (``import mtdra`` never imports them).
+or a spec the format cannot express. The exporters live in ``mtdra.exporters`` (loaded with
+this command, never by ``import mtdra``); a strategy is read with ``mtdra.formats.strategy_file``.
 """
 
 from __future__ import annotations
@@ -15,9 +15,19 @@ from pathlib import Path
 from typing import Any
 
 from mtdra.errors import InputError
+from mtdra.exporters.registry import (
+    SPEC_FORMATS,
+    STRATEGY_FORMATS,
+    spec_exporters,
+    strategy_exporters,
+)
+from mtdra.formats.strategy_file import read_spec_source, read_strategy
+from mtdra.inputs import load_spec_or_scenario
+from mtdra.output import write_text
 from mtdra.readers import parse_json
+from mtdra.spec import load_spec, parse_spec, read_source
 
-FORMATS = ("structuredslugs", "slugsin", "smv", "tlsf", "promela")
+FORMATS = (*SPEC_FORMATS, *(f for f in STRATEGY_FORMATS if f not in SPEC_FORMATS))
 
 
 def register(subparsers: Any) -> None:
@@ -35,21 +45,15 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from mtdra.exporters.registry import spec_exporters, strategy_exporters
-
     if Path(args.input).suffix.lower() == ".json":
         text = _strategy_export(args, strategy_exporters())
     else:
-        from mtdra.inputs import load_spec_or_scenario
-
         exporters = spec_exporters()
         if args.format not in exporters:
             raise InputError(f"--format {args.format} is for strategies (.json), not specs",
                              hint=f"choose one of {', '.join(exporters)}")
         text = exporters[args.format](load_spec_or_scenario(args.input))
     if args.output:
-        from mtdra.output import write_text
-
         write_text(args.output, text)
     else:
         sys.stdout.write(text)
@@ -57,9 +61,6 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _strategy_export(args: argparse.Namespace, exporters: dict[str, Any]) -> str:
-    from mtdra.formats.strategy_file import read_spec_source, read_strategy
-    from mtdra.spec import load_spec, parse_spec, read_source
-
     if args.format not in exporters:
         raise InputError(f"--format {args.format} is for specs, not strategies",
                          hint=f"choose one of {', '.join(exporters)}")

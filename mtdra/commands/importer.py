@@ -9,6 +9,9 @@ from pathlib import Path
 from typing import Any
 
 from mtdra.errors import InputError
+from mtdra.exporters.registry import importers
+from mtdra.output import write_text
+from mtdra.spec import read_source
 
 
 def register(subparsers: Any) -> None:
@@ -22,9 +25,6 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from mtdra.exporters.registry import importers
-    from mtdra.spec import read_source
-
     readers = importers()
     suffix = Path(args.input).suffix.lower()
     if suffix not in readers:
@@ -32,8 +32,6 @@ def run(args: argparse.Namespace) -> int:
                          hint=f"expected one of {', '.join(readers)}")
     text = readers[suffix](read_source(args.input), args.input)
     if args.output:
-        from mtdra.output import write_text
-
         write_text(args.output, text)
     else:
         sys.stdout.write(text)

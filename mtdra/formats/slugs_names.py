@@ -56,16 +56,12 @@ def from_slugs(identifier: str) -> str | None:
     return base + "".join(indices)
 
 
-def bit_count(variable: Variable) -> int:
-    """Number of bits Slugs uses for an integer (at least one)."""
-    return variable.bits
-
-
 def bit_names(variable: Variable) -> list[str]:
-    """The Slugs bit names of an integer variable, least significant first."""
+    """The Slugs bit names of an integer variable, least significant first (``variable.bits``
+    of them, at least one)."""
     base = to_slugs(variable.name)
     return [f"{base}@0.{variable.lo}.{variable.hi}" if k == 0 else f"{base}@{k}"
-            for k in range(bit_count(variable))]
+            for k in range(variable.bits)]
 
 
 def parse_bit(identifier: str) -> tuple[str, int, tuple[int, int] | None] | None:
