@@ -7,8 +7,8 @@
 * :func:`linear_form` reads an integer term as a sum ``Σ c·v + k`` over (variable, primed)
   atoms, for targets without subtraction (Slugs).
 
-Arithmetic is over unbounded integers everywhere (common.md), so moving terms between the two
-sides of a comparison never changes its meaning.
+Arithmetic is over unbounded integers everywhere (docs/semantics.md), so moving terms between
+the two sides of a comparison never changes its meaning.
 """
 
 from __future__ import annotations

@@ -1,10 +1,10 @@
 """A brute-force, explicit-state GR(1) solver: the oracle the symbolic solver is tested against.
 
 It enumerates every valuation, builds every legal move, and computes the winning region with
-set fixpoints on Python frozensets. It is meant to be obviously correct, not fast: games with
-a few hundred states (about 8 bits in all) take well under a second.
+set fixpoints on Python frozensets. It is meant to be obviously correct, not fast: it is for
+small games.
 
-The game is the Slugs standard (see docs/gr1-semantics.md). A state ``s`` is a valuation of
+The game is the Slugs standard (see docs/semantics.md). A state ``s`` is a valuation of
 every variable within its domain. From ``s`` the environment picks a next valuation ``x'`` of
 its variables with ``ρe(s, x')`` (the conjunction of the env safety parts); the system picks
 ``y'`` with ``ρs(s, x', y')``. Liveness parts are predicates of the transition ``(s, s')``.

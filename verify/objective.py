@@ -229,7 +229,7 @@ class _Decoder:
     """Positions from valuations and defender moves to env inputs, per the naming contract.
 
     Integer encoding: env ``d{k}r``, ``d{k}c``; sys ``ar``, ``ac``, ``phase``; with swap env
-    ``pa_r``, ``pa_c`` (``par``, ``pac`` are accepted too: generate.py writes those today),
+    ``pa_r``, ``pa_c`` (``par``, ``pac`` are accepted too: ``mtdra generate`` writes those),
     ``pd{k}r``, ``pd{k}c``. One-hot: env ``d[i][j]`` (one defender) or ``d{k}[i][j]``; sys
     ``a[i][j]``, ``t[1..N]``, ``Accomplished``; with swap env ``pa[i][j]``, ``pd[i][j]`` /
     ``pd{k}[i][j]``; cells of obstacles may be present or not.

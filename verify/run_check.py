@@ -1,8 +1,7 @@
 """Independent check of a simulated run (``run.json`` + ``trajectory.csv``), from samples only.
 
 It does not import ``mtdra.hybrid``: it reads the grid, the discrete paths and the schedule's
-promises from ``run.json`` and judges the sampled continuous states on its own
-(hybrid-controller.md, "What a checker of a simulated run must confirm"). Per vehicle:
+promises from ``run.json`` and judges the sampled continuous states on its own. Per vehicle:
 
 1. every sample lies in the grid, off the obstacles, and farther than ``corner_tol`` from every
    cell corner; so does every crossing point (interpolated between samples);

@@ -1,9 +1,9 @@
 """The grid game of a scenario, built and solved explicitly, straight from the ``Scenario``.
 
 This is the independent reference for ``mtdra generate`` + ``mtdra synth``: it implements the
-game of the binding description (briefs ``scenario.md``) from the scenario's data, without the
-generated formulas, and solves it as a reachability game (the attacker's objective, eventually
-``p = N``, is absorbing). The attacker is the system, the defenders the environment.
+game of docs/scenarios.md ("The game") from the scenario's data, without the generated
+formulas, and solves it as a reachability game (the attacker's objective, eventually ``p = N``,
+is absorbing). The attacker is the system, the defenders the environment.
 
 A game state is ``(a, d_1..d_k, p, pa, pd_1..pd_k)``: the attacker's cell, the defenders' cells,
 the phase (targets visited so far, in order) and, with ``capture: swap`` only, the cells of the

@@ -240,7 +240,8 @@ class Space:
                         return (care & ~a) | self.formula(right, a, primed)
                     case BinOp.IFF:
                         # The right side once, under all of care: translated once where a
-                        # holds and once where it does not, a chain of n <-> took 2^n steps.
+                        # holds and once where it does not, a chain of n <-> would take 2^n
+                        # steps.
                         b = self.formula(right, care, primed)
                         return (a & b) | (care & ~a & ~b)
                     case _:
@@ -721,7 +722,7 @@ def load_dump(space: Space, bdd_file: str) -> dict[str, Function]:
     The file holds one entry per line: the levels of the variables, the roots, then the nodes
     ``"k": [level, low, high]``, children before parents; ``"T"``/``"F"`` are the constants,
     a negative number is a complemented edge and 1/-1 stand for true/false. (dd's own loader
-    reads the same format, but keeps its table on disk and is many times slower.)
+    reads the same format but keeps its table on disk; this one builds the nodes in memory.)
     """
     try:
         with open(bdd_file, encoding="utf-8") as stream:
