@@ -1,4 +1,4 @@
-"""``python -m bench``: measure mtdra against omega and Slugs on grid games (issue 8).
+"""``python -m bench``: measure mtdra against omega and Slugs on grid games.
 
 Writes into ``--out`` (default ``out/bench``): the instances (scenario, spec, Slugs input,
 omega's translation) under ``instances/``, every run's output under ``runs/``, and

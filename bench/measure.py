@@ -8,11 +8,11 @@ and marked as timed out.
 
 One trap: on Linux a child's ``ru_maxrss`` starts at the peak memory of the process that
 started it (the kernel keeps the high-water mark of the memory the child had before ``exec``,
-which is the parent's). From the benchmark runner, which has mtdra and matplotlib loaded, that
-is about 60 MiB, more than Slugs needs. So the runner does not start the children itself:
-``Measurer`` starts a small helper process (``python -S -m bench.measure``, this module and the
-standard library only, about 13 MiB) once, and the helper starts and measures every run. That
-13 MiB is the floor of every reported peak.
+which is the parent's). The benchmark runner has mtdra and matplotlib loaded, more than Slugs
+needs for a whole run. So the runner does not start the children itself: ``Measurer`` starts a
+small helper process (``python -S -m bench.measure``, this module and the standard library
+only) once, and the helper starts and measures every run. The helper's own peak is the floor
+of every reported peak (its size is in ``docs/performance.md``).
 """
 
 from __future__ import annotations

@@ -8,7 +8,8 @@ by ``write_translation`` (``.json``), builds omega's automaton, solves the game 
 its states, so this phase does less work than mtdra's and Slugs' explicit strategies.
 Exit codes as ``mtdra synth``: 0 realizable, 1 unrealizable, 2 bad input.
 
-``tests/test_omega.py`` uses this translation to cross-check verdicts on random specs.
+The omega tests (``test_omega.py``) use this translation to cross-check verdicts on random
+specs.
 omega's defaults (Moore, ``plus_one``, ``\\E \\A``) are set to the game mtdra solves (the
 chosen semantics, no ``plus_one``, initial condition ``\\A \\E``); integer domains are added to
 the init and action parts. Names that are not omega identifiers
@@ -29,6 +30,8 @@ import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+# mtdra is imported inside the functions that translate a spec: a measured run that reads a
+# translation file must not load it (see the module docstring).
 if TYPE_CHECKING:
     from mtdra.spec import GR1Spec
     from mtdra.spec.ast import Expr
@@ -212,6 +215,7 @@ def read_translation(path: Path, semantics: str | None) -> dict[str, Any]:
 def solve(data: dict[str, Any], synthesis: bool) -> tuple[bool, dict[str, float]]:
     """Build omega's automaton, solve the game and, if asked and realizable, build the
     strategy. Returns the verdict and the seconds of each step."""
+    # Here only: omega is an optional dependency (the bench extra), needed by this step alone.
     from omega.games import gr1
     from omega.symbolic import temporal
 

@@ -43,8 +43,8 @@ class _Parser(argparse.ArgumentParser):
 
 def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
     """The parser of every command, or of the one ``argv`` starts with: registering a command
-    imports its module, and some import numpy, yaml or matplotlib, about 0.1 s each, which
-    ``mtdra synth SPEC`` does not need."""
+    imports its module, and some import numpy, yaml or matplotlib, which ``mtdra synth SPEC``
+    does not need and which would lengthen every start."""
     parser = _Parser(prog="mtdra", description=__doc__.splitlines()[0] if __doc__ else None)
     parser.add_argument("--version", action=VersionAction)
     add_debug_option(parser)

@@ -46,7 +46,8 @@ class DiscreteRun:
 
 
 def caught(scenario: Scenario, now: Position, before: Position | None) -> bool:
-    """The scenario's capture predicate (scenario.md) on the current and previous position."""
+    """The scenario's capture predicate (``docs/scenarios.md``) on the current and previous
+    position."""
     a = now.attacker
     for k, d in enumerate(now.defenders):
         if d == a:

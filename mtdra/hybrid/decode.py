@@ -1,10 +1,11 @@
-"""Positions from strategy valuations, by the variable-name contract of scenario.md.
+"""Positions from strategy valuations, by the variable names of the scenario encodings
+(``docs/scenarios.md``, ``mtdra.scenario.generate``).
 
 * integer encoding: env ``d{k}r``, ``d{k}c`` (k = 1..), sys ``ar``, ``ac``, ``phase``;
 * one-hot encoding: env ``d[i][j]`` (one defender) or ``d{k}[i][j]``; sys ``a[i][j]``, cumulative
   target flags ``t[s]`` and ``Accomplished`` (phase = number of ``t[2..N]`` true + Accomplished).
 
-The swap memory variables (``pa_r``, ``pd{k}r``, ``pa[i][j]``, ...) are not positions and are
+The swap memory variables (``par``, ``pd{k}r``, ``pa[i][j]``, ...) are not positions and are
 ignored. A valuation that does not name exactly one cell per vehicle is an InputError.
 """
 

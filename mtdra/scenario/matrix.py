@@ -27,7 +27,7 @@ not broken). See :func:`minmax` for the tolerance and the corner cases.
 
 Which games are solved (:func:`optimal_moves`). A state is ``(a, (d_1..d_k), phase)`` with
 ``phase`` in ``0..N-1`` the number of targets visited (the scenario game of
-``briefs/scenario.md``). The game of a state uses target ``T_s`` with ``s = phase + 1``, except
+``docs/scenarios.md``). The game of a state uses target ``T_s`` with ``s = phase + 1``, except
 when the attacker already stands on ``T_s``: then the phase advances on this very step (the
 one-step delay of the paper's Eq. 16), so the move is chosen towards ``T_{s+1}``; if ``s = N`` the
 state is *arrived* and over. Hence the distinct games are indexed by ``(a, d, s)`` with

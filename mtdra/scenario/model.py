@@ -84,8 +84,8 @@ class Scenario:
 _TOP_KEYS = {"name", "grid", "targets", "attacker", "defenders", "obstacles", "rules",
              "optimal_rules", "semantics", "vmax"}
 MAX_CELLS = 2**18
-"""Cells a grid may have (262,144, a 512 x 512 grid): the largest benchmark grid, 128 x 128,
-has 16,384, and solving it takes seconds; the generator lists every cell."""
+"""Cells a grid may have (262,144, a 512 x 512 grid), sixteen times the largest benchmark grid
+(128 x 128); the generator lists every cell, and the game's size grows with the cells."""
 
 _GRID_KEYS = {"rows", "cols", "cell_width", "cell_height"}
 _RULE_KEYS = {"defender_may_stay", "attacker_may_stay", "capture", "neighbourhood"}

@@ -3,9 +3,8 @@
 The paper's one-hot rules quantify over pairs of cells: ``exists k, l if (k, l) = (i - 1, j)
 | (k, l) = (i + 1, j) | ...: d[k][l]'`` (the neighbours of (i, j)) and ``forall k, l if (k, l)
 != (i, j): !d[k][l]'`` (every other cell). Tried binding by binding, each such guard is
-evaluated once for every cell of every cell: 9,216 evaluations on the 6 x 8 grid, a number
-that grows with the square of the grid. A guard of the forms below says directly at which
-bindings it holds:
+evaluated once for every cell of every cell, a number that grows with the square of the
+grid's cells. A guard of the forms below says directly at which bindings it holds:
 
 * *equalities*: ``(k, l) = (e1, e2)`` with the quantifier's own indices on one side (each
   once, in any order) and, on the other, terms that read only constants and indices bound
@@ -16,7 +15,7 @@ bindings it holds:
 
 ``solve_guard`` returns those bindings as positions in the quantifier's order of bindings (the
 first index varies slowest), or None for any other guard, which is then tried binding by
-binding as before. Solving never changes the result: a term that reads only constants and
+binding. Solving never changes the result: a term that reads only constants and
 outer indices has one value for every binding of the quantifier, so the guard is true at a
 binding exactly when the binding is one of the named ones (or, for exclusions, is not).
 

@@ -17,11 +17,11 @@ A second pass zips groups that a conjunction of comparisons reads together, such
 group and the columns group in ``ar = d1r & ac = d1c`` (the attacker stands on the defender's
 cell), when both groups mix the two players' integers and the zipped group has at most
 ``max_zip`` members (default :data:`MAX_ZIP`). The distance between two vehicles couples their
-rows and columns, and the winning regions of these games follow it. Measured side by side
-(``mtdra synth``, solve): the 64 x 64 one-defender grid 7.5 s unzipped and 1.1 s zipped, the
-128 x 128 one 79 s and 4.4 s. Zipping groups of the second defender's own integers (current
-and previous cells, all the environment's) made swap capture with two defenders on 5 x 5 take
-138 s instead of 20 s, and a limit of 6 (three rows with three columns) 30 s instead of 20.
+rows and columns, and the winning regions of these games follow it: zipped, the grid games
+solve several times faster. Groups of one player's integers alone (a second defender's current
+and previous cells, all the environment's) are not zipped, and the limit stays at four: both
+made swap capture with two defenders slower. The measurements are in ``docs/performance.md``
+("Figures behind the code's limits and choices").
 """
 
 from __future__ import annotations
