@@ -49,9 +49,6 @@ class VertexField:
         uy = sum(w * v[1] for w, v in zip(weights, self.velocities, strict=True))
         return (ux, uy)
 
-    def max_speed(self) -> float:
-        return max(math.hypot(*v) for v in self.velocities)
-
 
 def _dot(a: Point, b: Point) -> float:
     return a[0] * b[0] + a[1] * b[1]

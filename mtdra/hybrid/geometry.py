@@ -40,10 +40,6 @@ class Facet(Enum):
     def sign(self) -> int:
         return self.value[self.axis]
 
-    @property
-    def opposite(self) -> Facet:
-        return Facet((-self.value[0], -self.value[1]))
-
 
 @dataclass(frozen=True, slots=True)
 class Rect:
