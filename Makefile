@@ -14,7 +14,7 @@ PIP_INSTALL = $(BIN)/python -m pip install --quiet --disable-pip-version-check -
 DEMO_STAMP = $(VENV)/.installed-demo
 TEST_STAMP = $(VENV)/.installed-test
 
-.PHONY: demo test lint typecheck unit bench lock clean
+.PHONY: demo test lint typecheck imports unit bench lock clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -36,10 +36,15 @@ lint: $(TEST_STAMP)
 typecheck: $(TEST_STAMP)
 	$(BIN)/python tools/typecheck.py
 
+# The import contracts of pyproject.toml: the layers of the pipeline, the verifier's
+# independence, no cycles.
+imports: $(TEST_STAMP)
+	$(BIN)/python tools/lint_imports.py
+
 unit: $(TEST_STAMP)
 	$(BIN)/pytest -q
 
-test: lint typecheck unit
+test: lint typecheck imports unit
 
 bench: $(TEST_STAMP)
 	$(BIN)/python -m bench $(BENCH_ARGS)

@@ -206,10 +206,10 @@ def read_translation(path: Path, semantics: str | None) -> dict[str, Any]:
             raise TranslationError(f"{path}: translated for {data['semantics']}, "
                                    f"not {semantics}")
         return data
-    from mtdra.inputs import default_semantics, load_spec_or_scenario
+    from mtdra.inputs import read_input
 
-    chosen = semantics or default_semantics(path).value
-    return translate(load_spec_or_scenario(path), chosen)
+    given = read_input(path)
+    return translate(given.spec, semantics or given.semantics.value)
 
 
 def solve(data: dict[str, Any], synthesis: bool) -> tuple[bool, dict[str, float]]:

@@ -7,8 +7,8 @@ tools, and a hybrid controller that drives vehicles in continuous space.
 The Python API (:mod:`mtdra.api`) is re-exported here: :func:`load`, :func:`load_scenario`,
 :func:`solve`, :func:`synthesize`, :func:`counterstrategy`, :func:`verify_strategy` (not
 ``verify``: that is the verifier's package), :func:`export`, :func:`simulate`,
-:func:`example_path` (the examples shipped with the package), and the option enums
-:class:`Semantics` and :class:`InitMode`.
+:func:`example_path` (the examples shipped with the package), the options of the solver
+:class:`SolverOptions`, and the enums of the game :class:`Semantics` and :class:`InitMode`.
 
 The API's names are loaded on first use: ``import mtdra.verify`` runs this file first, and the
 verifier must not load the solver it checks, so this file imports neither.
@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:
     from mtdra.api import (
         Simulation,
+        SolverOptions,
         counterstrategy,
         example_path,
         export,
@@ -37,8 +38,8 @@ if TYPE_CHECKING:
 
     __version__: str
 
-_API = ("Simulation", "counterstrategy", "example_path", "export", "load", "load_scenario",
-        "simulate", "solve", "synthesize", "verify_strategy")
+_API = ("Simulation", "SolverOptions", "counterstrategy", "example_path", "export", "load",
+        "load_scenario", "simulate", "solve", "synthesize", "verify_strategy")
 _HOMES = {
     **dict.fromkeys(_API, "mtdra.api"),
     **dict.fromkeys(("InputError", "MtdraError", "SpecError"), "mtdra.errors"),
@@ -52,6 +53,7 @@ __all__ = [
     "MtdraError",
     "Semantics",
     "Simulation",
+    "SolverOptions",
     "SpecError",
     "__version__",
     "counterstrategy",

@@ -19,14 +19,16 @@ from __future__ import annotations
 
 import json
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
 from mtdra.exporters.registry import SPEC_FORMATS, spec_exporters
-from mtdra.gr1 import CounterStrategy, Solution, solve
-from mtdra.gr1 import counterstrategy as _counterstrategy
-from mtdra.gr1 import extract as _extract
+from mtdra.formats.strategy_file import read_spec_source
+from mtdra.gr1.counter import CounterStrategy
+from mtdra.gr1.options import DEFAULT_OPTIONS, SolverOptions
+from mtdra.gr1.pipeline import Products, Result
+from mtdra.gr1.pipeline import synthesize as _synthesize
 from mtdra.hybrid.automaton import ControllerOptions, HybridRun, Samples, sample
 from mtdra.hybrid.closed_loop import DiscreteRun, drive, run_strategy
 from mtdra.hybrid.defenders import CounterDefender, parse_defender
@@ -34,14 +36,14 @@ from mtdra.inputs import example_path, load_spec_or_scenario
 from mtdra.scenario.model import Scenario
 from mtdra.scenario.model import load_scenario as _load_scenario
 from mtdra.spec import parse_spec
-from mtdra.spec.gr1spec import GR1Spec, InitMode, Semantics
+from mtdra.spec.gr1spec import GR1Spec
 from mtdra.strategy import ExplicitStrategy
 from mtdra.verify.report import CheckResult
 from mtdra.verify.strategy_check import check_strategy
-from mtdra.verify.strategy_file import read_spec_source
 
 __all__ = [
     "Simulation",
+    "SolverOptions",
     "counterstrategy",
     "example_path",
     "export",
@@ -65,26 +67,30 @@ def load_scenario(path: str | Path) -> Scenario:
     return _load_scenario(path)
 
 
-def synthesize(spec: GR1Spec, semantics: Semantics = Semantics.MEALY,
-               init: InitMode = InitMode.FORALL_EXISTS) -> ExplicitStrategy | None:
+def solve(spec: GR1Spec, options: SolverOptions = DEFAULT_OPTIONS, **choices: Any) -> Result:
+    """The verdict of ``spec``'s game with its winning region and statistics (``.realizable``,
+    ``.winning``, ``.stats``), as ``mtdra synth SPEC`` finds it. ``choices`` override fields of
+    ``options`` by name: ``solve(spec, semantics=Semantics.MOORE)``."""
+    return _synthesize(spec, replace(options, **choices))
+
+
+def synthesize(spec: GR1Spec, options: SolverOptions = DEFAULT_OPTIONS,
+               **choices: Any) -> ExplicitStrategy | None:
     """The explicit strategy of ``spec`` (write it with ``.write(path)``: the file
-    ``mtdra synth -o`` writes), or None when the spec is unrealizable."""
-    solution = solve(spec, semantics, init)
-    return _extract(solution) if solution.realizable else None
+    ``mtdra synth -o`` writes), or None when the spec is unrealizable. ``choices`` override
+    fields of ``options``, as for :func:`solve`."""
+    return _synthesize(spec, replace(options, **choices), Products(strategy=True)).explicit()
 
 
-def counterstrategy(spec: GR1Spec | Solution, semantics: Semantics = Semantics.MEALY,
-                    init: InitMode = InitMode.FORALL_EXISTS) -> CounterStrategy:
+def counterstrategy(spec: GR1Spec, options: SolverOptions = DEFAULT_OPTIONS,
+                    **choices: Any) -> CounterStrategy:
     """The environment's winning strategy of an unrealizable spec, with a play the system
-    loses. A :class:`Solution` may be given instead of the spec if the solver ran to the end
-    (``solve(spec, early_stop=False)``). Raises ``ValueError`` when the spec is realizable."""
-    solution = spec if isinstance(spec, Solution) else solve(spec, semantics, init,
-                                                             early_stop=False)
-    if solution.realizable:
+    loses (the file ``mtdra synth --counterstrategy`` writes). ``choices`` override fields of
+    ``options``, as for :func:`solve`. Raises ``ValueError`` when the spec is realizable."""
+    result = _synthesize(spec, replace(options, **choices), Products(counterstrategy=True))
+    if result.counterstrategy is None:
         raise ValueError("the spec is realizable: the environment has no winning strategy")
-    if not solution.complete:
-        raise ValueError("the solution stopped early; solve with early_stop=False")
-    return _counterstrategy(solution)
+    return result.counterstrategy
 
 
 def verify_strategy(strategy: ExplicitStrategy | Mapping[str, Any] | str | Path,

@@ -4,6 +4,8 @@ turned into a spec on the fly with the integer encoding."""
 from __future__ import annotations
 
 import os
+from dataclasses import dataclass
+from importlib.util import find_spec
 from typing import TYPE_CHECKING
 
 from mtdra.spec import GR1Spec, Semantics, parse_spec, read_source
@@ -11,14 +13,15 @@ from mtdra.spec import GR1Spec, Semantics, parse_spec, read_source
 if TYPE_CHECKING:
     from pathlib import Path
 
+    from mtdra.scenario.model import Scenario
+
 SCENARIO_SUFFIXES = (".yaml", ".yml")
 
 
 def example_path(name: str) -> Path:
     """The path of a file shipped in ``mtdra.examples`` (the repository's ``examples/``), in a
     source checkout and in an installed package alike."""
-    from importlib.util import find_spec
-    from pathlib import Path
+    from pathlib import Path  # here only: at the top it would lengthen every program's start
 
     examples = find_spec("mtdra.examples")
     if examples is None or examples.origin is None:
@@ -33,6 +36,7 @@ def is_scenario(path: str | Path) -> bool:
 def spec_text(path: str | Path) -> str:
     """The spec text of ``path``: the file itself, or the spec generated from a scenario."""
     if is_scenario(path):
+        # The scenario code (and yaml) is loaded only for a scenario: most runs read a spec.
         from mtdra.scenario.generate import generate_int
         from mtdra.scenario.model import load_scenario
 
@@ -40,17 +44,32 @@ def spec_text(path: str | Path) -> str:
     return read_source(path)
 
 
-def load_spec_or_scenario(path: str | Path) -> GR1Spec:
-    """The checked spec of ``path``."""
-    name = str(path)
-    label = f"<generated from {name}>" if is_scenario(path) else name
-    return parse_spec(spec_text(path), label)
+@dataclass(frozen=True)
+class Input:
+    """What a command reads: the checked spec, and the semantics its source asks for (a
+    scenario's own; Mealy, the standard, for a spec file)."""
+
+    spec: GR1Spec
+    semantics: Semantics
 
 
-def default_semantics(path: str | Path) -> Semantics:
-    """The semantics a scenario asks for; Mealy (the standard) for a spec file."""
+def read_input(path: str | Path) -> Input:
+    """The spec of a spec file or of a scenario, each file read once."""
     if is_scenario(path):
         from mtdra.scenario.model import load_scenario
 
-        return load_scenario(path).semantics
-    return Semantics.MEALY
+        return scenario_input(load_scenario(path), path)
+    return Input(parse_spec(read_source(path), str(path)), Semantics.MEALY)
+
+
+def scenario_input(scenario: Scenario, path: str | Path) -> Input:
+    """The spec generated from ``scenario`` (read from ``path``) in the integer encoding."""
+    from mtdra.scenario.generate import generate_int
+
+    return Input(parse_spec(generate_int(scenario), f"<generated from {path}>"),
+                 scenario.semantics)
+
+
+def load_spec_or_scenario(path: str | Path) -> GR1Spec:
+    """The checked spec of ``path``."""
+    return read_input(path).spec

@@ -46,6 +46,8 @@ IMPORT_ROOM = 256 * 2**20
 (numpy and matplotlib map their buffers when imported)."""
 
 _bdd_memory: int | None = None
+_active = False
+"""Whether the body of a :func:`limits` block is running."""
 _watchdog_stop: Any = None
 """The event that tells the watchdog of the time limit to stand down (a ``threading.Event``)."""
 _pending: set[str] = set()
@@ -83,9 +85,18 @@ def add_limit_options(parser: argparse.ArgumentParser) -> None:
 @contextlib.contextmanager
 def limits(time_limit: float | None, memory_limit_mb: int | None) -> Iterator[None]:
     """Run the body under :func:`apply_limits`; dd's report of a failed CUDD allocation becomes
-    :class:`ResourceExhausted` naming the limit; the limits are cleared at the end."""
-    apply_limits(time_limit, memory_limit_mb)
+    :class:`ResourceExhausted` naming the limit; the limits are cleared at the end.
+
+    Within the body of another ``limits``, the outer limits hold and these are not applied:
+    a command bounds its whole run (reading, solving, writing) and the solver it calls, given
+    the same limits, must not clear them when it returns."""
+    global _active
+    if _active:
+        yield
+        return
+    _active = True
     try:
+        apply_limits(time_limit, memory_limit_mb)
         yield
     except (ValueError, RuntimeError) as error:
         exhausted = exhausted_in_bdd_library(error)
@@ -93,6 +104,7 @@ def limits(time_limit: float | None, memory_limit_mb: int | None) -> Iterator[No
             raise
         raise exhausted from error
     finally:
+        _active = False
         clear_limits()
 
 

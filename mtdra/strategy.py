@@ -6,7 +6,7 @@ transition per legal next valuation of the environment variables, leading to the
 holds the system's answer. Under Moore semantics all transitions leaving one state agree on the
 system variables' values.
 
-The JSON form is fixed by the project (common.md) and validated by
+The JSON form is fixed by the project and validated by
 ``mtdra/schema/strategy.schema.json``: keys in the documented order, ``indent=1``, a trailing
 newline, ids in breadth-first order from the sorted initial states, transitions sorted by
 (from, inputs). :meth:`ExplicitStrategy.to_json` is deterministic: equal strategies give
@@ -17,12 +17,14 @@ from __future__ import annotations
 
 import json
 import os
-from collections.abc import Callable, Iterable, Iterator, Sequence
+from collections import deque
+from collections.abc import Callable, Hashable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from itertools import chain
-from typing import Any
+from typing import Any, TypeVar
 
 from mtdra.output import write_chunks
+from mtdra.spec.gr1spec import Variable
 
 FORMAT = "mtdra-strategy"
 VERSION = 1
@@ -41,12 +43,44 @@ class StrategyVariable:
     hi: int = 1
     auxiliary: bool = False
 
+    @staticmethod
+    def of(variable: Variable) -> StrategyVariable:
+        """The record of a specification variable."""
+        return StrategyVariable(name=variable.name, owner=variable.owner.value,
+                                is_bool=variable.is_bool, lo=variable.lo, hi=variable.hi,
+                                auxiliary=variable.auxiliary)
+
     def to_dict(self) -> dict[str, Any]:
         if self.is_bool:
             return {"name": self.name, "owner": self.owner, "type": "bool",
                     "auxiliary": self.auxiliary}
         return {"name": self.name, "owner": self.owner, "type": "int", "lo": self.lo,
                 "hi": self.hi, "auxiliary": self.auxiliary}
+
+
+Key = TypeVar("Key", bound=Hashable)
+
+
+def breadth_first(starts: Iterable[Key], successors: Callable[[Key], Iterable[Key]]
+                  ) -> dict[Key, int]:
+    """The numbering of ``strategy.json``: the states reachable from ``starts``, numbered in
+    the order a breadth-first search meets them, ``starts`` first in their order (each once),
+    then the successors of each state in the order ``successors`` gives them. The dict lists
+    the states in number order. Every writer of an explicit strategy or counterstrategy numbers
+    its states so (the bulk extraction on arrays, in the same order), which makes equal
+    strategies give byte-identical files."""
+    numbering: dict[Key, int] = {}
+    queue: deque[Key] = deque()
+    for start in starts:
+        if start not in numbering:
+            numbering[start] = len(numbering)
+            queue.append(start)
+    while queue:
+        for target in successors(queue.popleft()):
+            if target not in numbering:
+                numbering[target] = len(numbering)
+                queue.append(target)
+    return numbering
 
 
 @dataclass(frozen=True, slots=True)
@@ -81,6 +115,10 @@ class ExplicitStrategy:
     initial: tuple[int, ...]
     states: tuple[StrategyState, ...]
     transitions: tuple[StrategyTransition, ...]
+
+    def to_explicit(self) -> ExplicitStrategy:
+        """The strategy itself (a ``StrategyTable`` of the bulk listing converts to one)."""
+        return self
 
     @property
     def env_variables(self) -> tuple[StrategyVariable, ...]:
@@ -130,8 +168,8 @@ class ExplicitStrategy:
 
         Byte for byte what ``json.dumps(self.to_dict(), indent=1)`` writes, but the states and
         transitions (most of a large file) are laid out here: with ``indent`` set, the json
-        module falls back to its pure Python encoder, which took 9.8 s of a 64 x 64 grid's
-        synthesis (136,495 states) where this takes about 1 s.
+        module falls back to its pure Python encoder, which is several times slower on a large
+        strategy.
         """
         return "".join(self.json_chunks())
 
@@ -202,8 +240,8 @@ def item_blocks(template: str, count: int,
     """The ``count`` items of ``template`` joined by ``",\n"``, in blocks of at most CHUNK;
     ``values(start, stop)`` gives the values of items start..stop-1, item after item.
 
-    Each block is one ``%`` of the template repeated: a third faster than one ``%`` per item,
-    which was most of the time spent writing a large strategy file."""
+    Each block is one ``%`` of the template repeated, which is faster than one ``%`` per item:
+    formatting the items is most of the time spent writing a large strategy file."""
     repeated: dict[int, str] = {}
     for start in range(0, count, CHUNK):
         size = min(CHUNK, count - start)

@@ -31,10 +31,11 @@ import json
 import re
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, assert_never
+from typing import assert_never
 
 from dd import cudd
 
+from mtdra.bdd import Manager, Node
 from mtdra.errors import InputError
 from mtdra.formats.strategy_file import SYMBOLIC_FORMAT, StrategyFile, json_choice
 from mtdra.formats.values import Value
@@ -63,8 +64,8 @@ from mtdra.spec.gr1spec import GR1Part, GR1Spec, InitMode, Kind, Semantics, Vari
 from mtdra.verify.report import CheckResult, Counterexample, TraceStep, ViolationKind
 from mtdra.verify.valuations import format_valuation, part_label
 
-Function = Any
-"""A ``dd.cudd.Function`` (dd ships no type information)."""
+Function = Node
+"""A node of the verifier's own CUDD manager (typed by the protocols of ``mtdra.bdd``)."""
 
 
 @dataclass(frozen=True)
@@ -108,7 +109,7 @@ class Space:
 
     def __init__(self, spec: GR1Spec, digits: Mapping[str, Digits], tag_bits: int,
                  tag_name: str, tag_first: bool = True) -> None:
-        self.bdd = cudd.BDD()
+        self.bdd: Manager = cudd.BDD()
         limit = bdd_memory_limit()
         if limit is not None:  # --memory-limit: CUDD's allocations fail beyond it
             self.bdd.configure(max_memory=limit)
@@ -122,7 +123,8 @@ class Space:
             *itertools.chain(*pairs), *tag_pairs]
         for now, then in order:
             self.bdd.declare(now, then)
-        self.true, self.false = self.bdd.true, self.bdd.false
+        self.true: Node = self.bdd.true
+        self.false: Node = self.bdd.false
         self._values: dict[tuple[str, bool], dict[int, Function]] = {}
 
     # --- variables and cubes ---------------------------------------------------------------

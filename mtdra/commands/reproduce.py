@@ -437,7 +437,7 @@ def section_literal() -> str:
     """What the independent verifier says of a strategy for the formulas as printed."""
     import json
 
-    from mtdra.gr1 import synthesize
+    from mtdra.gr1.pipeline import Products, synthesize
     from mtdra.scenario.generate import generate_literal
     from mtdra.spec import parse_spec
     from mtdra.verify.objective import check_objective
@@ -449,7 +449,7 @@ def section_literal() -> str:
     lines = ["## The formulas as printed", "",
              "`mtdra generate --literal` writes Eqs. 9-17 exactly as printed (the defects are "
              "listed in its header). What our solver and the independent verifier say:", ""]
-    strategy = synthesize(spec)
+    strategy = synthesize(spec, products=Products(strategy=True)).explicit()
     if strategy is None:
         lines += ["- the printed specification is unrealizable", ""]
         return "\n".join(lines)

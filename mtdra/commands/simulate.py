@@ -23,7 +23,26 @@ from pathlib import Path
 from typing import Any
 
 from mtdra.errors import InputError
+from mtdra.gr1.counter import CounterStrategy
+from mtdra.gr1.options import SolverOptions
+from mtdra.gr1.pipeline import Products, synthesize
+from mtdra.hybrid.automaton import ControllerOptions, FieldKind, sample
+from mtdra.hybrid.closed_loop import (
+    DiscreteRun,
+    drive,
+    run_counter,
+    run_strategy,
+    vehicle_names,
+)
+from mtdra.hybrid.defenders import CounterDefender, parse_defender
+from mtdra.hybrid.run import dump_json, load_run, run_dict, samples_csv
+from mtdra.inputs import is_scenario, scenario_input
+from mtdra.output import check_folder, write_text
+from mtdra.plot import render
 from mtdra.readers import parse_json
+from mtdra.scenario.model import Scenario, cell_label, load_scenario
+from mtdra.verify.cli import verify_file
+from mtdra.verify.run_check import check_run_dir
 
 EXIT_OK = 0
 EXIT_NEGATIVE = 1
@@ -62,111 +81,45 @@ def register(subparsers: Any) -> None:
     parser.set_defaults(func=run)
 
 
-def _synthesize(scenario_path: str, out: Path) -> tuple[dict[str, Any] | None, Any]:
-    """(strategy data, None) when realizable (strategy.json written), else (None, solution)."""
-    from mtdra.gr1 import extract, solve
-    from mtdra.inputs import load_spec_or_scenario
-    from mtdra.scenario.model import load_scenario
-
-    scenario = load_scenario(scenario_path)
-    spec = load_spec_or_scenario(scenario_path)
-    solution = solve(spec, scenario.semantics, early_stop=False)
-    if not solution.realizable:
-        return None, solution
-    strategy = extract(solution)
+def _synthesize(scenario: Scenario, scenario_path: str, out: Path, counter: bool
+                ) -> tuple[dict[str, Any] | None, CounterStrategy | None]:
+    """(strategy data, None) when realizable, with ``strategy.json`` written; else (None, the
+    counterstrategy when ``counter`` asks for it)."""
+    given = scenario_input(scenario, scenario_path)
+    result = synthesize(given.spec, SolverOptions(semantics=given.semantics),
+                        Products(strategy=True, counterstrategy=counter))
+    strategy = result.explicit()
+    if strategy is None:
+        return None, result.counterstrategy
     strategy.write(out / "strategy.json")
     return json.loads(strategy.to_json()), None
 
 
 def run(args: argparse.Namespace) -> int:
-    from mtdra.hybrid.automaton import ControllerOptions, FieldKind, sample
-    from mtdra.hybrid.closed_loop import drive, run_counter, run_strategy, vehicle_names
-    from mtdra.hybrid.defenders import CounterDefender, parse_defender
-    from mtdra.hybrid.run import dump_json, load_run, run_dict, samples_csv
-    from mtdra.inputs import is_scenario
-    from mtdra.output import check_folder, write_text
-    from mtdra.plot import render
-    from mtdra.scenario.model import cell_label, load_scenario
-    from mtdra.verify.cli import verify_file
-    from mtdra.verify.run_check import check_run_dir
-
     if args.steps < 1:
         raise InputError("--steps must be at least 1")
     if not (0 < args.theta < 90):
         raise InputError("--theta must lie strictly between 0 and 90 degrees")
     out = check_folder(args.output)
-    say = sys.stdout.write
-    strategy: dict[str, Any] | None
-    if is_scenario(args.input):
-        if args.scenario is not None:
-            raise InputError("give the scenario once: as the input or with --scenario")
-        scenario = load_scenario(args.input)
-        strategy, solution = _synthesize(args.input, out)
-        source = {"kind": "scenario", "file": args.input}
-    else:
-        if args.scenario is None:
-            raise InputError(f"{args.input}: a strategy needs --scenario S.yaml for its grid")
-        scenario = load_scenario(args.scenario)
-        solution = None
-        try:
-            text = Path(args.input).read_text(encoding="utf-8")
-        except (OSError, UnicodeDecodeError) as error:
-            raise InputError(f"cannot read {args.input}: {error}") from None
-        strategy = parse_json(text, args.input)
-        if not isinstance(strategy, dict):
-            raise InputError("not a strategy file: expected a JSON object",
-                             filename=args.input)
-        write_text(out / "strategy.json", text)
-        source = {"kind": "strategy", "file": args.input, "scenario": args.scenario}
-    if strategy is not None:
-        result = verify_file(out / "strategy.json")
-        if not result.ok:
-            say(f"refused: the strategy fails verification\n{result.report()}\n")
-            return EXIT_NEGATIVE
-        say(result.report() + "\n")
-        source["verified"] = result.report()
-        defender_text = args.defender or "greedy"
-        defender = parse_defender(defender_text, scenario)
-        if isinstance(defender, CounterDefender):
-            raise InputError("--defender counter: the strategy is winning; a counterstrategy "
-                             "exists only for an unrealizable scenario")
-        discrete = run_strategy(strategy, scenario, defender, args.steps)
-        description = defender.description
-    else:
-        defender_text = args.defender or "counter"
-        if defender_text == "counter":
-            from mtdra.gr1 import counterstrategy
-
-            counter_text = counterstrategy(solution).to_json()
-            write_text(out / "counterstrategy.json", counter_text)
-            counter = CounterDefender.from_data("counterstrategy.json", json.loads(counter_text))
-        else:
-            chosen = parse_defender(defender_text, scenario)
-            if not isinstance(chosen, CounterDefender):
-                raise InputError(f"{args.input} is unrealizable: there is no strategy to drive "
-                                 "the attacker; use --defender counter or counter:FILE")
-            counter = chosen
-        say("unrealizable: the defenders play the counterstrategy; the attacker heads for "
-            "its targets without a strategy\n")
-        source["verified"] = "unrealizable (counterstrategy)"
-        discrete = run_counter(counter, scenario, args.steps)
-        description = counter.description
+    scenario, strategy, counter, source = _inputs(args, out)
+    played = _play(args, out, scenario, strategy, counter, source)
+    if played is None:
+        return EXIT_NEGATIVE
+    discrete, description = played
     options = ControllerOptions(FieldKind(args.field), math.radians(args.theta),
                                 not args.unsynchronized, args.dwell)
-    names = vehicle_names(scenario)
     hybrid = drive(scenario, discrete, options)
     samples = sample(hybrid, args.samples_per_step)
     write_text(out / "trajectory.csv", samples_csv(samples))
     write_text(out / "run.json",
-                      dump_json(run_dict(scenario, discrete, hybrid, samples, source,
-                                         description)))
+               dump_json(run_dict(scenario, discrete, hybrid, samples, source, description)))
     check = check_run_dir(out)
-    saved = load_run(out)
-    files = render(saved, strategy, scenario, out, gif=not args.no_gif,
+    files = render(load_run(out), strategy, scenario, out, gif=not args.no_gif,
                    frames_per_step=args.frames_per_step)
+    say = sys.stdout.write
     say(f"defender: {description}\n")
     say(f"outcome: {discrete.outcome} ({discrete.reason})\n")
-    for k, name in enumerate(names):
+    for k, name in enumerate(vehicle_names(scenario)):
         role = "attacker" if k == 0 else f"defender {name}"
         say(f"{role}: {' '.join(cell_label(c) for c in discrete.path(k))}\n")
     say(f"schedule: exit time {hybrid.schedule.exit_time:.4g}, dwell "
@@ -176,3 +129,65 @@ def run(args: argparse.Namespace) -> int:
     say("wrote: " + ", ".join(str(p) for p in
                               [out / "run.json", out / "trajectory.csv", *files]) + "\n")
     return EXIT_OK if check.ok else EXIT_NEGATIVE
+
+
+def _inputs(args: argparse.Namespace, out: Path) -> tuple[
+        Scenario, dict[str, Any] | None, CounterStrategy | None, dict[str, Any]]:
+    """The scenario, the strategy's data (None when unrealizable), the counterstrategy when
+    one was built, and the ``source`` record of ``run.json``; ``strategy.json`` is written."""
+    if is_scenario(args.input):
+        if args.scenario is not None:
+            raise InputError("give the scenario once: as the input or with --scenario")
+        scenario = load_scenario(args.input)
+        strategy, counter = _synthesize(scenario, args.input, out,
+                                        args.defender in (None, "counter"))
+        return scenario, strategy, counter, {"kind": "scenario", "file": args.input}
+    if args.scenario is None:
+        raise InputError(f"{args.input}: a strategy needs --scenario S.yaml for its grid")
+    scenario = load_scenario(args.scenario)
+    try:
+        text = Path(args.input).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as error:
+        raise InputError(f"cannot read {args.input}: {error}") from None
+    data = parse_json(text, args.input)
+    if not isinstance(data, dict):
+        raise InputError("not a strategy file: expected a JSON object", filename=args.input)
+    write_text(out / "strategy.json", text)
+    return scenario, data, None, {"kind": "strategy", "file": args.input,
+                                  "scenario": args.scenario}
+
+
+def _play(args: argparse.Namespace, out: Path, scenario: Scenario,
+          strategy: dict[str, Any] | None, counter: CounterStrategy | None,
+          source: dict[str, Any]) -> tuple[DiscreteRun, str] | None:
+    """The discrete run and its defender's description, or None when the strategy fails
+    verification (reported on standard output). ``source["verified"]`` is filled in."""
+    say = sys.stdout.write
+    if strategy is not None:
+        result = verify_file(out / "strategy.json")
+        if not result.ok:
+            say(f"refused: the strategy fails verification\n{result.report()}\n")
+            return None
+        say(result.report() + "\n")
+        source["verified"] = result.report()
+        defender = parse_defender(args.defender or "greedy", scenario)
+        if isinstance(defender, CounterDefender):
+            raise InputError("--defender counter: the strategy is winning; a counterstrategy "
+                             "exists only for an unrealizable scenario")
+        return run_strategy(strategy, scenario, defender, args.steps), defender.description
+    defender_text = args.defender or "counter"
+    if defender_text == "counter":
+        assert counter is not None, "an unrealizable scenario's counterstrategy was asked for"
+        counter_text = counter.to_json()
+        write_text(out / "counterstrategy.json", counter_text)
+        defenders = CounterDefender.from_data("counterstrategy.json", json.loads(counter_text))
+    else:
+        chosen = parse_defender(defender_text, scenario)
+        if not isinstance(chosen, CounterDefender):
+            raise InputError(f"{args.input} is unrealizable: there is no strategy to drive "
+                             "the attacker; use --defender counter or counter:FILE")
+        defenders = chosen
+    say("unrealizable: the defenders play the counterstrategy; the attacker heads for "
+        "its targets without a strategy\n")
+    source["verified"] = "unrealizable (counterstrategy)"
+    return run_counter(defenders, scenario, args.steps), defenders.description

@@ -10,37 +10,21 @@ from __future__ import annotations
 
 import argparse
 import sys
+import time
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, TextIO
+from typing import Any, TextIO
 
 from mtdra.errors import InputError
+from mtdra.gr1.options import Reordering, SolverOptions
+from mtdra.gr1.pipeline import Products, synthesize
+from mtdra.inputs import read_input
 from mtdra.output import check_file, write_text
 from mtdra.resources import Progress, add_limit_options, limits
 from mtdra.spec.gr1spec import GR1Spec, InitMode, Semantics
-
-if TYPE_CHECKING:
-    from mtdra.gr1.bulk import StrategyTable
-    from mtdra.strategy import ExplicitStrategy
+from mtdra.symbolic import Backend, Order
 
 EXIT_REALIZABLE = 0
 EXIT_UNREALIZABLE = 1
-
-
-@dataclass(frozen=True)
-class SynthOptions:
-    """What ``mtdra synth`` was asked to do, independent of argparse."""
-
-    semantics: Semantics = Semantics.MEALY
-    init: InitMode = InitMode.FORALL_EXISTS
-    backend: str = "cudd"
-    reorder: bool = False
-    order: str = "related"
-    output: str | None = None
-    symbolic: str | None = None
-    counterstrategy: str | None = None
-    verbose: bool = False
-    exclusive: bool = True
-    progress: bool | None = None
 
 
 def register(subparsers: Any) -> None:
@@ -54,19 +38,19 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--semantics", choices=[s.value for s in Semantics], default=None,
                         help="who sees whom within a step (default: the scenario's semantics; "
                              "for a spec file mealy, as Slugs)")
-    parser.add_argument("--init", choices=[m.value for m in InitMode], default="forall-exists",
+    parser.add_argument("--init", choices=[m.value for m in InitMode],
+                        default=InitMode.FORALL_EXISTS.value,
                         help="quantification of the initial states (default: forall-exists)")
     parser.add_argument("--counterstrategy", metavar="FILE",
                         help="when unrealizable, write the environment's strategy as JSON")
     parser.add_argument("--symbolic", metavar="FILE",
                         help="when realizable, write the strategy as BDDs (dd JSON dump) and "
                              "FILE.vars.json; for games too large to enumerate")
-    parser.add_argument("--backend", choices=["cudd", "autoref"], default="cudd",
+    parser.add_argument("--backend", choices=[b.value for b in Backend], default=Backend.CUDD,
                         help="BDD library (default: cudd)")
     parser.add_argument("--reorder", action="store_true",
                         help="enable dynamic variable reordering (off by default)")
-    parser.add_argument("--order", choices=["related", "declaration", "index", "interleave"],
-                        default="related",
+    parser.add_argument("--order", choices=[o.value for o in Order], default=Order.RELATED,
                         help="BDD variable order: related (default) is the index order whose "
                              "integers compared with each other in the spec (at most three "
                              "together, four when two such groups are compared in one "
@@ -89,126 +73,107 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    with limits(args.time_limit, args.memory_limit):
-        return _run(args)
-
-
-def _run(args: argparse.Namespace) -> int:
-    from mtdra.inputs import default_semantics, load_spec_or_scenario
-
-    outputs = [args.output, args.counterstrategy, args.symbolic]
+    """Check the outputs, read the spec, solve, report on standard output, write the files
+    asked for; the exit code."""
+    paths = [args.output, args.counterstrategy, args.symbolic]
     if args.symbolic is not None:
-        outputs.append(args.symbolic + ".vars.json")
-    given = [path for path in outputs if path is not None]
+        paths.append(args.symbolic + ".vars.json")
+    given = [path for path in paths if path is not None]
     if len(set(given)) < len(given):
         raise InputError("two outputs name the same file (-o, --counterstrategy, --symbolic)")
     for path in given:
         check_file(path, inputs=[args.spec])
-    spec = load_spec_or_scenario(args.spec)
-    options = SynthOptions(
-        semantics=(Semantics(args.semantics) if args.semantics is not None
-                   else default_semantics(args.spec)),
+    with limits(args.time_limit, args.memory_limit):
+        given_input = read_input(args.spec)
+        spec = given_input.spec
+        semantics = (Semantics(args.semantics) if args.semantics is not None
+                     else given_input.semantics)
+        outputs = Outputs(args.output, args.symbolic, args.counterstrategy)
+        progress = Progress("mtdra", True if args.verbose and args.progress is None
+                            else args.progress)
+        return synth(spec, options_of(args, semantics), outputs, sys.stdout,
+                     verbose=args.verbose, progress=progress)
+
+
+@dataclass(frozen=True)
+class Outputs:
+    """The files ``mtdra synth`` writes: ``strategy`` (``-o``) and ``symbolic`` when the spec is
+    realizable, ``counterstrategy`` when it is not; None for a file not asked for."""
+
+    strategy: str | None = None
+    symbolic: str | None = None
+    counterstrategy: str | None = None
+
+
+def options_of(args: argparse.Namespace, semantics: Semantics) -> SolverOptions:
+    """The solver options of ``mtdra synth``'s arguments."""
+    return SolverOptions(
+        semantics=semantics,
         init=InitMode(args.init),
-        backend=args.backend,
-        reorder=args.reorder,
-        order=args.order,
-        output=args.output,
-        symbolic=args.symbolic,
-        counterstrategy=args.counterstrategy,
-        verbose=args.verbose,
+        backend=Backend(args.backend),
+        order=Order(args.order),
+        reordering=Reordering.DYNAMIC if args.reorder else Reordering.NONE,
         exclusive=args.exclusive,
-        progress=True if args.verbose and args.progress is None else args.progress,
+        time_limit=args.time_limit,
+        memory_limit=args.memory_limit,
     )
-    return synth(spec, options, sys.stdout)
 
 
-def synth(spec: GR1Spec, options: SynthOptions, out: TextIO) -> int:
-    """Solve ``spec``, report on ``out``, write the requested files; return the exit code."""
-    import time
-
-    # Each phase imports its own code, so that a run for the verdict loads no extraction.
-    from mtdra.gr1.exclusive import compress, find_groups
-    from mtdra.gr1.solver import solve
-
-    if options.output is not None and options.output == options.counterstrategy:
-        raise InputError("-o and --counterstrategy name the same file")
-    progress = Progress("mtdra", options.progress)
-    # Groups of exclusive booleans are solved as one integer each, and the strategy (explicit,
-    # symbolic or the counterstrategy) is written back in the spec's own variables.
-    started = time.perf_counter()
-    groups = find_groups(spec, options.backend) if options.exclusive else ()
-    grouping = time.perf_counter() - started
-    solution = solve(compress(spec, groups) if groups else spec, options.semantics,
-                     options.init, options.backend, options.reorder,
-                     early_stop=options.counterstrategy is None, order=options.order,
-                     progress=progress.report if progress.enabled else None)
-    stats = solution.stats
+def synth(spec: GR1Spec, options: SolverOptions, outputs: Outputs, out: TextIO, *,
+          verbose: bool = False, progress: Progress | None = None) -> int:
+    """Solve ``spec``, print the report on ``out``, write ``outputs``; the exit code."""
+    if progress is None:
+        progress = Progress("mtdra", False)
+    products = Products(strategy=outputs.strategy is not None,
+                        symbolic=outputs.symbolic is not None,
+                        counterstrategy=outputs.counterstrategy is not None)
+    result = synthesize(spec, options, products, progress.report if progress.enabled else None)
+    spec, options, stats = result.spec, result.options, result.stats
     env_bits = sum(v.bits for v in spec.env_vars)
     sys_bits = sum(v.bits for v in spec.sys_vars)
     out.write(f"spec: {spec.name or spec.filename or '<unnamed>'}\n")
-    out.write(f"semantics: {options.semantics.value}, init: {options.init.value}, "
-              f"backend: {options.backend}{' (reordering)' if options.reorder else ''}, "
-              f"order: {options.order}\n")
+    out.write(options.describe() + "\n")
     out.write(f"variables: {len(spec.env_vars)} env ({env_bits} bits), "
               f"{len(spec.sys_vars)} sys ({sys_bits} bits)\n")
-    if options.verbose:
+    if verbose:
         for v in spec.variables:
             out.write(f"  {v.owner.value} {v.name} : {v.type_text()}\n")
-    if groups:
+    if result.groups:
         out.write("exclusive groups solved as integers: "
-                  + ", ".join(f"{g.name} ({g.size} booleans)" for g in groups) + "\n")
+                  + ", ".join(f"{g.name} ({g.size} booleans)" for g in result.groups) + "\n")
     nodes = stats.nodes
     out.write(f"BDD nodes: env_trans {nodes['env_trans']}, sys_trans {nodes['sys_trans']}, "
               f"winning {nodes['winning']}, manager {nodes['manager']}\n")
-    if options.verbose:
+    if verbose:
         for name, count in nodes.items():
             out.write(f"  {name}: {count}\n")
     out.write(f"iterations: z {stats.z_iterations}, y {stats.y_iterations}, "
               f"x {stats.x_iterations}"
-              f"{'' if solution.complete else ' (stopped early: initial condition lost)'}\n")
-    seconds = ({"groups": grouping} if groups else {}) | dict(stats.seconds)
-    if solution.realizable:
-        if options.output is not None:
-            started = time.perf_counter()
-            from mtdra.gr1.extraction import extract, strategy_of
-
-            if groups:
-                from mtdra.gr1.exclusive import expand_strategy
-
-                # Written back in the spec's own variables.
-                strategy: ExplicitStrategy | StrategyTable = expand_strategy(
-                    extract(solution), spec, groups)
-            else:
-                # Straight from arrays to the file for a large strategy (see strategy_of).
-                strategy = strategy_of(solution)
-            progress.phase()
-            strategy.write(options.output, progress=lambda written: progress.report(
-                f"writing {options.output}: {written / 2**20:.0f} MiB"))
-            counts = strategy.state_count, strategy.transition_count
-            seconds["extract"] = time.perf_counter() - started
-            out.write(f"strategy: {counts[0]} states, {counts[1]} transitions -> "
-                      f"{options.output}\n")
-        if options.symbolic is not None:
-            started = time.perf_counter()
-            from mtdra.gr1.symbolic_strategy import dump_symbolic
-
-            files = dump_symbolic(solution, options.symbolic, spec, groups)
-            seconds["symbolic"] = time.perf_counter() - started
-            out.write(f"symbolic strategy -> {files[0]}, {files[1]}\n")
-    elif options.counterstrategy is not None:
+              f"{'' if result.solution.complete else ' (stopped early: initial condition lost)'}"
+              "\n")
+    seconds = dict(result.seconds)
+    path = outputs.strategy
+    if result.strategy is not None and path is not None:
         started = time.perf_counter()
-        from mtdra.gr1.counter import counterstrategy
-        from mtdra.gr1.exclusive import expand_counterstrategy
-
-        counter = counterstrategy(solution)
-        if groups:
-            counter = expand_counterstrategy(counter, spec, groups)
-        write_text(options.counterstrategy, counter.to_json())
-        seconds["counterstrategy"] = time.perf_counter() - started
-        out.write(f"counterstrategy: {len(counter.steps)} states -> "
-                  f"{options.counterstrategy}\n")
+        progress.phase()
+        result.strategy.write(path, progress=lambda written: progress.report(
+            f"writing {path}: {written / 2**20:.0f} MiB"))
+        seconds["extract"] += time.perf_counter() - started
+        out.write(f"strategy: {result.strategy.state_count} states, "
+                  f"{result.strategy.transition_count} transitions -> {path}\n")
+    if result.symbolic is not None and outputs.symbolic is not None:
+        started = time.perf_counter()
+        files = result.symbolic.write(outputs.symbolic)
+        seconds["symbolic"] += time.perf_counter() - started
+        out.write(f"symbolic strategy -> {files[0]}, {files[1]}\n")
+    counter = result.counterstrategy
+    if counter is not None and outputs.counterstrategy is not None:
+        started = time.perf_counter()
+        write_text(outputs.counterstrategy, counter.to_json())
+        seconds["counterstrategy"] += time.perf_counter() - started
+        out.write(f"counterstrategy: {len(counter.steps)} states -> {outputs.counterstrategy}\n")
         out.write("a losing play of the system:\n")
         out.write(counter.play_table() + "\n")
     out.write("time: " + ", ".join(f"{k} {v:.3f}s" for k, v in seconds.items()) + "\n")
-    out.write("realizable\n" if solution.realizable else "unrealizable\n")
-    return EXIT_REALIZABLE if solution.realizable else EXIT_UNREALIZABLE
+    out.write("realizable\n" if result.realizable else "unrealizable\n")
+    return EXIT_REALIZABLE if result.realizable else EXIT_UNREALIZABLE

@@ -1,41 +1,33 @@
 """Explicit strategy extraction in bulk, with numpy arrays, for large strategies.
 
 ``mtdra.gr1.extraction.walk`` lists a strategy in plain Python, which is the faster way for a
-small one (no numpy to import); for a large grid, :func:`extract_table` builds the same
+small one (no numpy to import); for a large one, :func:`extract_table` builds the same
 strategy in three bulk steps on arrays:
 
 1. the states the strategy reaches, for each goal memory, and the transitions it takes from them
-   (``mtdra.gr1.extraction.chosen_transitions``, a symbolic breadth-first search);
+   (``mtdra.gr1.moves.chosen_transitions``, a symbolic breadth-first search);
 2. every chosen transition at once: their BDD is copied into arrays, and its satisfying
    assignments are expanded level by level, each carrying the packed codes of its source
    state, its inputs and its target state;
-3. the numbering of the file's format (breadth first from the sorted initial states, the
-   successors of a state by ascending inputs), computed on those arrays one layer at a time.
+3. the numbering of the file's format (``mtdra.strategy.breadth_first``: breadth first from
+   the sorted initial states, the successors of a state by ascending inputs), computed on those
+   arrays one layer at a time.
 
-The result is byte for byte the strategy of the walk (``tests/test_extract.py``). It applies
+The result is byte for byte the strategy of the walk (the tests compare them). It applies
 when a state's values and memory fit in 62 bits; :func:`extract_table` returns None otherwise,
-and the walk is used. ``mtdra.gr1.extraction.strategy_of`` chooses between the two.
+and the walk is used. ``mtdra.gr1.pipeline`` chooses between the two.
 """
 
 from __future__ import annotations
 
 import os
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import numpy.typing as npt
 
-from mtdra.gr1.extraction import (
-    OUTSIDE_THE_GAME,
-    ChosenTransitions,
-    KeyLayout,
-    chosen_transitions,
-    explicit_strategy,
-    initial_states,
-    node_lists,
-)
-from mtdra.gr1.solver import Solution
+from mtdra.gr1.moves import OUTSIDE_THE_GAME, KeyLayout, Moves
 from mtdra.output import write_chunks
 from mtdra.strategy import (
     ExplicitStrategy,
@@ -45,7 +37,7 @@ from mtdra.strategy import (
     item_templates,
     json_chunks,
 )
-from mtdra.symbolic import Manager, Node, Valuation
+from mtdra.symbolic import Manager, Node, node_lists
 
 Ints = npt.NDArray[np.int64]
 
@@ -159,39 +151,29 @@ def _decode(layout: KeyLayout, keys: Ints) -> tuple[Ints, Ints]:
     return values, keys >> layout.memory_offset
 
 
-def extract_table(solution: Solution, starts: list[Valuation] | None = None,
-                  chosen: ChosenTransitions | None = None) -> StrategyTable | None:
-    """The explicit strategy of a realizable, complete Solution as arrays (see the module
-    docstring), or None where a state's key does not fit in KEY_BITS. ``starts`` and
-    ``chosen``, when given, are ``initial_states(solution)`` and its ``chosen_transitions``.
-    Raises ``ValueError`` as ``extract`` does."""
-    if not (solution.realizable and solution.complete):
-        raise ValueError("extract needs a complete solution of a realizable spec")
-    layout = KeyLayout.of(solution)
+def extract_table(moves: Moves) -> StrategyTable | None:
+    """The explicit strategy of ``moves`` as arrays (see the module docstring), or None where
+    a state's key does not fit in KEY_BITS."""
+    layout = moves.layout
     if layout.bits > KEY_BITS:
         return None
-    if starts is None:
-        starts = initial_states(solution)
-    if chosen is None:
-        chosen = chosen_transitions(solution, starts)
-    m = solution.game.manager
     split = layout.memory_offset
     low = (1 << split) - 1
     weights = {digit: (w >> split, w & low) for digit, w in layout.weights.items()}
     pieces = []
-    for j, part, memory in chosen.pieces():
-        source, target = _assignments(m, part, weights)
+    for j, part, memory in moves.parts:
+        source, target = _assignments(moves.manager, part, weights)
         pieces.append((source | (j << split), _inputs(layout, target),
                        target | (memory << split)))
     source = np.concatenate([p[0] for p in pieces])
     inputs = np.concatenate([p[1] for p in pieces])
     target = np.concatenate([p[2] for p in pieces])
     state_keys, initial, source_ids, target_ids = _number(
-        source, inputs, target, [layout.key(values, 0) for values in starts])
+        source, inputs, target, list(moves.start_keys))
     state_values, state_memory = _decode(layout, state_keys)
-    header = explicit_strategy(solution, initial, [], [])
-    return StrategyTable(header, state_values, state_memory, source_ids,
-                         state_values[target_ids][:, sorted(layout.input_offsets)], target_ids)
+    return StrategyTable(replace(moves.header, initial=initial), state_values, state_memory,
+                         source_ids, state_values[target_ids][:, sorted(layout.input_offsets)],
+                         target_ids)
 
 
 def _assignments(m: Manager, relation: Node, weights: dict[str, tuple[int, int]]
@@ -222,7 +204,7 @@ def _assignments(m: Manager, relation: Node, weights: dict[str, tuple[int, int]]
 
 
 def _arrays(m: Manager, root: Node) -> tuple[Ints, Ints, Ints, int]:
-    """The BDD of ``root`` as arrays (see ``mtdra.gr1.extraction.node_lists``)."""
+    """The BDD of ``root`` as arrays (see ``mtdra.symbolic.node_lists``)."""
     levels, lows, highs, edge = node_lists(m, root)
     return (np.array(levels, np.int64), np.array(lows, np.int64), np.array(highs, np.int64),
             edge)

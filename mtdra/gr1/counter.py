@@ -31,7 +31,6 @@ from dataclasses import dataclass
 from typing import Any
 
 from mtdra.errors import InputError
-from mtdra.gr1.extraction import strategy_variable
 from mtdra.gr1.solver import Solution
 from mtdra.spec.ast import Side
 from mtdra.spec.gr1spec import InitMode, Kind, Semantics, Variable
@@ -231,7 +230,7 @@ def counterstrategy(solution: Solution, max_states: int = 100_000) -> CounterStr
     return CounterStrategy(
         semantics=solution.semantics,
         init=solution.init,
-        variables=tuple(strategy_variable(v) for v in spec.variables),
+        variables=tuple(StrategyVariable.of(v) for v in spec.variables),
         assumptions=tuple(p.name for p in spec.parts_of(Side.ASSUME, Kind.LIVENESS)),
         initial_inputs=None if inputs is None else tuple(inputs[v.name] for v in game.env_vars),
         initial=initial,
@@ -257,10 +256,10 @@ def _initial(
         joint = table.restrict(theta_s, env) & table.cube(env)
         return env, _sorted(order, table.enumerate(joint, order))
     if mode is InitMode.FORALL_FORALL:
-        joint = table.pick(theta_e & theta_s & losing, order)
-        if joint is None:
+        start = table.pick(theta_e & theta_s & losing, order)
+        if start is None:
             return table.pick(theta_e, env_vars), []
-        return None, [joint]
+        return None, [start]
     if mode is InitMode.EXISTS_FORALL:
         # For each system initial choice, the environment's smallest refuting answer.
         env_digits = game.digits(env_vars, False)

@@ -3,8 +3,9 @@
 The paper writes positions one proposition per cell (``a[i][j]``: the attacker is in cell
 (i, j)) and adds "singularity" constraints: in every step exactly one of them is true. Solved as
 written, each vehicle costs one BDD variable per cell (48 on the 6 x 8 grid) instead of six
-binary digits. This module finds such groups, solves the game with each group encoded as one
-integer, and writes the strategy back in the original variables, so that the user sees no
+binary digits. This module finds such groups and compresses the spec, each group encoded as
+one integer; the pipeline (``mtdra.gr1.pipeline``) solves the compressed game and writes its
+results back in the original variables (``mtdra.gr1.writeback``), so that the user sees no
 difference.
 
 **Groups.** A candidate is the set of boolean variables of one owner that share an array base
@@ -63,19 +64,18 @@ Comparing exclusive valuations lexicographically with false < true, the one whos
 comes later is smaller, so ascending codes are ascending valuations. The strategy extraction
 picks the smallest answers and orders states and transitions by their values; with this
 numbering, and a group whose members stand together in the spec (as declared arrays do), it
-makes the same choices in both games, and the expanded strategy is the one
-``mtdra.gr1.synthesize`` writes for the original spec. :func:`expand_strategy` renumbers the
-states in the file's documented order (breadth first from the sorted initial states, inputs
-ascending) in any case, so the file is canonical even when the choices differ.
+makes the same choices in both games, and the expanded strategy is the one the plain solver
+writes for the original spec (``SolverOptions(exclusive=False)``).
+``mtdra.gr1.writeback.expand_strategy`` renumbers the states in the file's documented order
+(breadth first from the sorted initial states, inputs ascending) in any case, so the file is
+canonical even when the choices differ.
 """
 
 from __future__ import annotations
 
 import re
-from collections import deque
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
 
 from mtdra.spec.ast import (
     Arith,
@@ -92,15 +92,8 @@ from mtdra.spec.ast import (
     Owner,
     Side,
 )
-from mtdra.spec.gr1spec import GR1Part, GR1Spec, InitMode, Kind, Semantics, Variable
-from mtdra.symbolic import Compiler, Manager, Node, VarTable, make_manager
-from mtdra.symbolic.encoding import PRIME
-
-if TYPE_CHECKING:
-    # Needed only to write strategies back; imported there, so that finding groups before a
-    # solve loads no extraction code.
-    from mtdra.gr1.counter import CounterStrategy
-    from mtdra.strategy import ExplicitStrategy, Value
+from mtdra.spec.gr1spec import GR1Part, GR1Spec, Kind, Variable
+from mtdra.symbolic import Compiler, Manager, Node, VarTable, exactly_one, make_manager
 
 MIN_MEMBERS = 3
 """The smallest group worth an integer: with two members the booleans are as cheap."""
@@ -219,7 +212,7 @@ def _implies(m: Manager, u: Node, v: Node) -> bool:
 
 def _exactly_one(table: VarTable, members: Sequence[str], primed: bool) -> Node:
     """Exactly one of the boolean ``members`` is true."""
-    return _one_of(table.manager, [table.var(name, primed) for name in members])
+    return exactly_one(table.manager, [table.var(name, primed) for name in members])
 
 
 def _conjuncts(formula: Expr) -> list[Expr]:
@@ -334,258 +327,3 @@ class _Rewriter:
                 return expr
             case _:
                 raise ValueError(f"not a core expression: {type(expr).__name__}")
-
-
-# --- back to the original variables ----------------------------------------------------------
-
-
-_Piece = tuple[int, tuple[tuple[bool, ...], ...] | None]
-"""A run of original variables that come from one compressed variable, at the given position:
-with None, one variable whose value is copied; else members of one group standing together,
-whose values for code k are the k-th tuple."""
-
-
-class _Expander:
-    """Writes values of the compressed spec's variables in the original spec's variables."""
-
-    def __init__(self, original: GR1Spec, groups: Sequence[ExclusiveGroup]) -> None:
-        self.order = original.variables
-        self.env_order = original.env_vars
-        self.sys_order = original.sys_vars
-        self.member_of: dict[str, tuple[ExclusiveGroup, int]] = {}
-        for group in groups:
-            for k, member in enumerate(group.members):
-                self.member_of[member] = (group, k)
-        self._plans: dict[tuple[int, int], tuple[Sequence[str], list[_Piece]]] = {}
-
-    def _expand(self, names: Sequence[str], values: Sequence[Value],
-                variables: Sequence[Variable]) -> tuple[Value, ...]:
-        """``values`` (of the compressed variables ``names``) as the values of ``variables``.
-        The callers pass the same ``names`` for every state, so the way from one to the other
-        is found once for each."""
-        key = (id(names), id(variables))
-        hit = self._plans.get(key)
-        if hit is None:
-            # ``names`` is kept in the value so that its id stays valid.
-            hit = self._plans[key] = (names, self._plan(names, variables))
-        out: list[Value] = []
-        for k, table in hit[1]:
-            if table is None:
-                out.append(values[k])
-            else:
-                out.extend(table[int(values[k])])
-        return tuple(out)
-
-    def _plan(self, names: Sequence[str], variables: Sequence[Variable]) -> list[_Piece]:
-        position = {name: k for k, name in enumerate(names)}
-        runs: list[tuple[int, ExclusiveGroup | None, list[int]]] = []
-        for v in variables:
-            found = self.member_of.get(v.name)
-            if found is None:
-                runs.append((position[v.name], None, []))
-                continue
-            group, code = found
-            if runs and runs[-1][1] is group:
-                runs[-1][2].append(code)
-            else:
-                runs.append((position[group.name], group, [code]))
-        return [(k, None) if group is None
-                else (k, tuple(tuple(value == code for code in codes)
-                               for value in range(group.size)))
-                for k, group, codes in runs]
-
-    def state(self, names: Sequence[str], values: Sequence[Value]) -> tuple[Value, ...]:
-        return self._expand(names, values, self.order)
-
-    def env(self, names: Sequence[str], values: Sequence[Value]) -> tuple[Value, ...]:
-        return self._expand(names, values, self.env_order)
-
-    def sys(self, names: Sequence[str], values: Sequence[Value]) -> tuple[Value, ...]:
-        return self._expand(names, values, self.sys_order)
-
-
-def _key(values: Sequence[Value]) -> tuple[int, ...]:
-    return tuple(map(int, values))
-
-
-def expand_strategy(
-    strategy: ExplicitStrategy, original: GR1Spec, groups: Sequence[ExclusiveGroup]
-) -> ExplicitStrategy:
-    """``strategy`` (of ``compress(original, groups)``) written in the variables of
-    ``original``: each group's integer k becomes its member k true and the others false. The
-    variable list, spec name, file name and text are the original's; states are renumbered in
-    the documented order of ``strategy.json`` (breadth first from the initial states sorted by
-    their values, the transitions of each state by their inputs), so equal inputs give
-    byte-identical files."""
-    from mtdra.gr1.extraction import strategy_variable
-    from mtdra.strategy import ExplicitStrategy, StrategyState, StrategyTransition
-
-    expander = _Expander(original, groups)
-    names = [v.name for v in strategy.variables]
-    env_names = [v.name for v in strategy.env_variables]
-    values = {s.id: (expander.state(names, s.values), s.memory) for s in strategy.states}
-    outgoing: dict[int, list[tuple[tuple[Value, ...], int]]] = {}
-    for t in strategy.transitions:
-        outgoing.setdefault(t.source, []).append((expander.env(env_names, t.inputs), t.target))
-    starts = sorted(dict.fromkeys(strategy.initial),
-                    key=lambda s: (_key(values[s][0]), values[s][1]))
-
-    def successors(old: int) -> list[int]:
-        moves = sorted(outgoing.get(old, []), key=lambda move: _key(move[0]))
-        return [target for _, target in moves]
-
-    numbering = _breadth_first(starts, successors)
-    states = tuple(StrategyState(new, *values[old]) for old, new in numbering.items())
-    transitions = sorted(
-        (StrategyTransition(numbering[source], inputs, numbering[target])
-         for source, moves in outgoing.items() if source in numbering
-         for inputs, target in moves),
-        key=lambda t: (t.source, _key(t.inputs)),
-    )
-    return ExplicitStrategy(
-        spec_name=original.name,
-        spec_filename=original.filename,
-        spec_text=original.source,
-        semantics=strategy.semantics,
-        init=strategy.init,
-        variables=tuple(strategy_variable(v) for v in original.variables),
-        goals=strategy.goals,
-        initial=tuple(numbering[s] for s in starts),
-        states=states,
-        transitions=tuple(transitions),
-    )
-
-
-def _breadth_first(starts: Sequence[int], successors: Callable[[int], list[int]]
-                   ) -> dict[int, int]:
-    """New ids (old id -> new id, in new-id order) of the states reachable from ``starts``,
-    numbered in the order a breadth-first search meets them."""
-    numbering: dict[int, int] = {}
-    queue: deque[int] = deque()
-    for start in starts:
-        if start not in numbering:
-            numbering[start] = len(numbering)
-            queue.append(start)
-    while queue:
-        for target in successors(queue.popleft()):
-            if target not in numbering:
-                numbering[target] = len(numbering)
-                queue.append(target)
-    return numbering
-
-
-def expand_counterstrategy(
-    counter: CounterStrategy, original: GR1Spec, groups: Sequence[ExclusiveGroup]
-) -> CounterStrategy:
-    """``counter`` (of ``compress(original, groups)``) written in the variables of ``original``,
-    as :func:`expand_strategy` does for strategies. The edges of each state are sorted by the
-    system's answer in the original variables, the states renumbered breadth first from the
-    sorted initial states, and the losing play recomputed as ``mtdra.gr1.counter`` defines it
-    (the system answering with its smallest legal values: the first edge)."""
-    from mtdra.gr1.counter import CounterStep, CounterStrategy, losing_play
-    from mtdra.gr1.extraction import strategy_variable
-
-    expander = _Expander(original, groups)
-    names = [v.name for v in counter.variables]
-    env_names = [v.name for v in counter.variables if v.owner == "env"]
-    sys_names = [v.name for v in counter.variables if v.owner == "sys"]
-    steps = {s.id: s for s in counter.steps}
-    values = {s.id: expander.state(names, s.values) for s in counter.steps}
-    edges = {
-        s.id: sorted(((expander.env(env_names, inputs), expander.sys(sys_names, outputs), to)
-                      for inputs, outputs, to in s.edges),
-                     key=lambda edge: (_key(edge[1]), _key(edge[0])))
-        for s in counter.steps
-    }
-    starts = sorted(dict.fromkeys(counter.initial),
-                    key=lambda s: (_key(values[s]), steps[s].memory))
-    numbering = _breadth_first(starts, lambda old: [to for _, _, to in edges[old]])
-    def renumbered(old: int, new: int) -> CounterStep:
-        step = steps[old]
-        chosen = None if step.inputs is None else expander.env(env_names, step.inputs)
-        moves = tuple((inputs, outputs, numbering[to]) for inputs, outputs, to in edges[old])
-        return CounterStep(new, values[old], step.memory, chosen, moves, step.dead_end)
-
-    new_steps = tuple(renumbered(old, new) for old, new in numbering.items())
-    initial = tuple(numbering[s] for s in starts)
-    play, loop_start = losing_play(new_steps, initial)
-    return CounterStrategy(
-        semantics=counter.semantics,
-        init=counter.init,
-        variables=tuple(strategy_variable(v) for v in original.variables),
-        assumptions=counter.assumptions,
-        initial_inputs=None if counter.initial_inputs is None
-        else expander.env(env_names, counter.initial_inputs),
-        initial=initial,
-        steps=new_steps,
-        play=play,
-        loop_start=loop_start,
-    )
-
-
-# --- the whole pipeline ----------------------------------------------------------------------
-
-
-def expand_symbolic(table: VarTable, roots: Mapping[str, Node],
-                    groups: Sequence[ExclusiveGroup]) -> dict[str, Node]:
-    """The BDDs of a symbolic strategy of ``compress(spec, groups)`` (``table`` its variables)
-    over ``spec``'s own: each group's members are declared in the same manager (current and
-    next, after every other variable) and take the place of its integer, whose digit p (most
-    significant first, value = code) becomes the disjunction of the members whose code has
-    that digit set. Each root then holds only at exclusive states (every group exactly one
-    member true), for the current state, and for the next state where it reads next values:
-    these are the states the compressed game speaks of (the module docstring's h), and the
-    only ones a play from the start reaches."""
-    from mtdra.gr1.symbolic_strategy import disjunction
-
-    m = table.manager
-    substitution: dict[str, Node] = {}
-    exclusive = {False: m.true, True: m.true}
-    next_digits: set[str] = set()
-    for group in groups:
-        for primed in (False, True):
-            names = [member + (PRIME if primed else "") for member in group.members]
-            m.declare(*names)
-            members = [m.var(name) for name in names]
-            digits = table.digits(group.name, primed)
-            for p, digit in enumerate(digits):
-                bit = len(digits) - 1 - p
-                substitution[digit] = disjunction(
-                    m, [x for code, x in enumerate(members) if code >> bit & 1])
-            exclusive[primed] &= _one_of(m, members)
-            if primed:
-                next_digits.update(digits)
-    expanded: dict[str, Node] = {}
-    for name, u in roots.items():
-        reads_next = not next_digits.isdisjoint(m.support(u))
-        expanded[name] = (m.let(substitution, u) & exclusive[False]
-                          & (exclusive[True] if reads_next else m.true))
-    return expanded
-
-
-def _one_of(m: Manager, members: Sequence[Node]) -> Node:
-    """Exactly one of ``members`` is true (a BDD linear in their number)."""
-    none, one = m.true, m.false
-    for x in members:
-        none, one = none & ~x, (one & ~x) | (none & x)
-    return one
-
-
-def synthesize_exclusive(
-    spec: GR1Spec,
-    semantics: Semantics = Semantics.MEALY,
-    init: InitMode = InitMode.FORALL_EXISTS,
-    backend: str = "cudd",
-    reorder: bool = False,
-) -> ExplicitStrategy | None:
-    """Like ``mtdra.gr1.synthesize``: the explicit strategy of ``spec``, or None if it is
-    unrealizable; solved with every exclusive group of :func:`find_groups` as one integer and
-    the strategy written back in the variables of ``spec``. Without groups it is plain
-    ``synthesize``. Raises what ``synthesize`` raises."""
-    from mtdra.gr1.extraction import synthesize
-
-    groups = find_groups(spec, backend)
-    if not groups:
-        return synthesize(spec, semantics, init, backend, reorder)
-    strategy = synthesize(compress(spec, groups), semantics, init, backend, reorder)
-    return None if strategy is None else expand_strategy(strategy, spec, groups)

@@ -7,7 +7,7 @@ The winning region of the system is
 
 where ``j`` ranges over the system goals J_s^j, ``i`` over the environment assumptions
 J_e^i (both transition predicates; an empty list is the single goal ``true``), and ``cpre`` is
-the controllable predecessor of the chosen semantics (common.md, gr1-semantics.md):
+the controllable predecessor of the chosen semantics (``docs/semantics.md``):
 
 * Mealy (default, as Slugs): ``cpre(T) = ∀x'. (ρe → ∃y'. (ρs ∧ T))``;
 * Moore: ``cpre(T) = ∃y'. ∀x'. (ρe → (ρs ∧ T))``; ρs may then not read any x'.
@@ -26,6 +26,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from mtdra.errors import SpecError
+from mtdra.gr1.options import DEFAULT_OPTIONS, Reordering, SolverOptions
 from mtdra.spec.ast import Expr, Name, Next, Side
 from mtdra.spec.gr1spec import GR1Spec, InitMode, Kind, Semantics
 from mtdra.symbolic import Node, SymbolicGame, and_exists, build_game, node_count
@@ -135,7 +136,7 @@ def _env_next_read(expr: Expr, env_names: set[str], inside_next: bool) -> str | 
 
 
 def initial_condition_holds(game: SymbolicGame, mode: InitMode, winning: Node) -> bool:
-    """Whether the initial condition holds for the set ``winning`` (see InitMode and common.md).
+    """Whether the initial condition holds for the set ``winning`` (see ``InitMode``).
 
     θe and θs include the domains. FORALL_FORALL also fails when θe is satisfiable but no joint
     valuation satisfies θe ∧ θs.
@@ -159,32 +160,30 @@ def initial_condition_holds(game: SymbolicGame, mode: InitMode, winning: Node) -
 
 def solve(
     spec: GR1Spec,
-    semantics: Semantics = Semantics.MEALY,
-    init: InitMode = InitMode.FORALL_EXISTS,
-    backend: str = "cudd",
-    reorder: bool = False,
+    options: SolverOptions = DEFAULT_OPTIONS,
     *,
     early_stop: bool = True,
-    warm_start: bool = True,
-    order: str = "related",
     progress: Callable[[str], None] | None = None,
 ) -> Solution:
-    """Solve the GR(1) game of ``spec`` under the given semantics and initial-condition mode.
+    """Solve the GR(1) game of ``spec`` as written, under ``options``' semantics and init mode,
+    with its backend, variable order, reordering and warm start (``options.exclusive`` and the
+    limits are the pipeline's, :func:`mtdra.gr1.pipeline.synthesize`).
 
     With ``early_stop`` the solver returns as soon as the initial condition fails for the
     current z (z only shrinks, so it would fail for W too); such a Solution is not ``complete``.
     ``warm_start`` reuses the x fixpoints of the previous z iteration (see ``_x_fixpoint``).
-    ``order`` names the BDD variable order (``mtdra.symbolic.variable_order``).
     ``progress``, if given, is called with a one-line report at each y iteration and after
     each z iteration (the caller throttles it).
-    Raises ``SpecError`` (Moore with ρs reading x') and ``InputError`` (unknown backend).
+    Raises ``SpecError`` (Moore with ρs reading x').
     """
+    semantics, init = options.semantics, options.init
     if semantics is Semantics.MOORE:
         check_moore(spec)
     started = time.perf_counter()
-    game = build_game(spec, backend, reorder, order)
+    game = build_game(spec, options.backend, options.reordering is Reordering.DYNAMIC,
+                      options.order)
     built = time.perf_counter()
-    solver = _Fixpoint(game, Cpre(game, semantics), warm_start, progress)
+    solver = _Fixpoint(game, Cpre(game, semantics), options.warm_start, progress)
     stopped_early = False
     z = game.domain
     while True:

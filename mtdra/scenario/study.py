@@ -16,6 +16,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from mtdra.errors import InputError
+from mtdra.gr1.options import SolverOptions
+from mtdra.gr1.pipeline import Products, synthesize
 from mtdra.scenario.generate import generate_int
 from mtdra.scenario.insights import camping_facts, parity_facts
 from mtdra.scenario.matrix import caught_on, cost_matrix, game_key, minmax
@@ -126,10 +128,11 @@ def _reason(scenario: Scenario, realizable: bool, losing: str | None) -> str:
 
 def _losing_play(scenario: Scenario, semantics: Semantics) -> str | None:
     """A description of the losing play of the system that the counterstrategy exhibits."""
-    from mtdra.gr1 import counterstrategy, solve
-
-    solution = solve(parse_spec(generate_int(scenario)), semantics=semantics, early_stop=False)
-    counter = counterstrategy(solution)
+    result = synthesize(parse_spec(generate_int(scenario)), SolverOptions(semantics=semantics),
+                        Products(counterstrategy=True))
+    counter = result.counterstrategy
+    if counter is None:
+        raise ValueError("the scenario is realizable: the environment has no winning play")
     names = [v.name for v in counter.variables]
     if not counter.play:
         return "the attacker has no legal first move"
@@ -159,10 +162,9 @@ def _losing_play(scenario: Scenario, semantics: Semantics) -> str | None:
 def strategy_data(scenario: Scenario) -> dict[str, Any] | None:
     """The strategy.json data synthesized for ``scenario`` (integer encoding, its own
     semantics), or None when it is unrealizable. Cached: several sections use the same games."""
-    from mtdra.gr1 import synthesize
-
     spec = parse_spec(generate_int(scenario), f"<{scenario.name}>")
-    strategy = synthesize(spec, semantics=scenario.semantics)
+    strategy = synthesize(spec, SolverOptions(semantics=scenario.semantics),
+                          Products(strategy=True)).explicit()
     return None if strategy is None else dict(json.loads(strategy.to_json()))
 
 

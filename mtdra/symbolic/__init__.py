@@ -4,34 +4,39 @@
 formulas into BDDs and ``build_game`` assembles the GR(1) game of a specification.
 """
 
+from mtdra.bdd import Manager, Node
 from mtdra.symbolic.compiler import Compiler, IntTerm
-from mtdra.symbolic.encoding import ORDERS, Valuation, Value, VarTable, variable_order
+from mtdra.symbolic.encoding import Order, Valuation, Value, VarTable, variable_order
 from mtdra.symbolic.game import SymbolicGame, build_game
 from mtdra.symbolic.manager import (
-    BACKENDS,
-    Manager,
-    Node,
+    Backend,
     and_exists,
+    disjunction,
+    exactly_one,
     load_dd,
     make_manager,
     node_count,
+    node_lists,
 )
 
 __all__ = [
-    "BACKENDS",
-    "ORDERS",
+    "Backend",
     "Compiler",
     "IntTerm",
     "Manager",
     "Node",
+    "Order",
     "SymbolicGame",
     "Valuation",
     "Value",
     "VarTable",
     "and_exists",
     "build_game",
+    "disjunction",
+    "exactly_one",
     "load_dd",
     "make_manager",
     "node_count",
+    "node_lists",
     "variable_order",
 ]

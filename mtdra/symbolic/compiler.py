@@ -17,6 +17,7 @@ import operator
 from bisect import bisect_left, bisect_right
 from typing import assert_never
 
+from mtdra.bdd import Manager, Node
 from mtdra.errors import SpecError
 from mtdra.spec.ast import (
     Arith,
@@ -34,7 +35,6 @@ from mtdra.spec.ast import (
 )
 from mtdra.spec.gr1spec import Variable
 from mtdra.symbolic.encoding import VarTable
-from mtdra.symbolic.manager import Manager, Node
 
 IntTerm = dict[int, Node]
 """An integer term: each possible value mapped to the (disjoint) condition giving it."""
@@ -44,7 +44,8 @@ def compare_terms(m: Manager, op: CmpOp, left: IntTerm, right: IntTerm) -> Node:
     """``left op right``: the disjunction, over the pairs of values (a, b) with ``a op b``, of
     ``left[a] & right[b]``. Computed without a test per pair: for each value a of the left side,
     the right side's condition of being equal to, below or above a comes from a lookup or from
-    running disjunctions over its sorted values (``x' = x + 1`` on 1..64 tested 4096 pairs)."""
+    running disjunctions over its sorted values, so the work grows with the number of values,
+    not with the number of pairs."""
     if op is CmpOp.EQ:
         result = m.false
         for a, a_cond in left.items():

@@ -28,17 +28,26 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterable, Iterator, Mapping, Sequence
+from enum import StrEnum
 
+from mtdra.bdd import Manager, Node
 from mtdra.errors import InputError
 from mtdra.spec.gr1spec import Variable
-from mtdra.symbolic.manager import Manager, Node
 from mtdra.symbolic.order import width_groups
 
 Value = bool | int
 Valuation = dict[str, Value]
 
 PRIME = "'"
-ORDERS = ("related", "declaration", "index", "interleave")
+
+
+class Order(StrEnum):
+    """The BDD variable orders that :func:`variable_order` knows."""
+
+    RELATED = "related"
+    DECLARATION = "declaration"
+    INDEX = "index"
+    INTERLEAVE = "interleave"
 
 
 def variable_order(variables: Sequence[Variable], order: str = "declaration") -> list[Variable]:
@@ -54,7 +63,7 @@ def variable_order(variables: Sequence[Variable], order: str = "declaration") ->
         return [v for _, v in sorted(enumerate(variables),
                                      key=lambda item: (_indices(item[1].name), item[0]))]
     raise InputError(
-        f"unknown variable order {order!r}", hint=f"choose one of: {', '.join(ORDERS)}"
+        f"unknown variable order {order!r}", hint=f"choose one of: {', '.join(Order)}"
     )
 
 

@@ -17,11 +17,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from mtdra.bdd import Manager, Node
 from mtdra.spec.ast import Expr
 from mtdra.spec.gr1spec import GR1Spec, Variable
 from mtdra.symbolic.compiler import Compiler
 from mtdra.symbolic.encoding import VarTable, variable_order
-from mtdra.symbolic.manager import Manager, Node, make_manager
+from mtdra.symbolic.manager import make_manager
 from mtdra.symbolic.order import related_groups
 
 

@@ -4,39 +4,34 @@
 ``dd.autoref`` (pure Python, slower, always available). Everything in mtdra that builds BDDs
 gets its manager from :func:`make_manager`; nothing else imports ``dd``'s backends.
 
-BDD nodes are typed as :data:`Node` (``Any``) because ``dd`` ships no type information.
+Managers and nodes are typed by the protocols of ``mtdra.bdd``, which both backends satisfy.
 """
 
 from __future__ import annotations
 
 import sys
 from collections.abc import Sequence
-from typing import Any
+from enum import StrEnum
 
+from mtdra.bdd import Manager, Node
 from mtdra.errors import InputError
 from mtdra.resources import bdd_memory_limit
 
-Node = Any
-"""A BDD node of either backend (``dd.cudd.Function`` or ``dd.autoref.Function``)."""
 
-Manager = Any
-"""A BDD manager of either backend (``dd.cudd.BDD`` or ``dd.autoref.BDD``)."""
+class Backend(StrEnum):
+    """The BDD libraries :func:`make_manager` knows."""
 
-BACKENDS = ("cudd", "autoref")
+    CUDD = "cudd"
+    AUTOREF = "autoref"
 
 CUDD_INITIAL_CACHE = 2**16
 """Slots of CUDD's computed table at the start. CUDD's default, 2**18 slots, is filled when the
-manager is made: 7 ms and 7.7 MiB before the first BDD, which is most of a 16 x 16 verdict's
-solve time. CUDD doubles the table whenever its hit rate is above 30%, so large games get the
-larger table anyway: 64 x 64 and 128 x 128 solve as fast as with the default.
+manager is made, which is most of a small game's solve time; CUDD doubles the table whenever
+its hit rate is above 30%, so large games get the larger table anyway.
 
-The memory estimate stays dd's (1 GiB). CUDD sizes its death row from it (8 MiB cleared when
-the manager is made, about 4 ms of every run; dd's constructor then turns reordering on, which
-shrinks the row to one entry, so it is never used), but also the bound above which it collects
-garbage eagerly and stops growing its tables (nine tenths of it), which no later call can
-raise. Told to expect 64 MiB, the 16 x 16 verdict made its manager in 1.5 ms instead of 5.3 ms;
-but the counterstrategy of ``v4_swap_2`` (136 MiB in CUDD) took 23.5 s instead of 8.4 s, and
-``v5_swap_2``'s ends with 926 MiB in CUDD."""
+The memory estimate stays dd's (1 GiB): CUDD also derives from it the bound above which it
+collects garbage eagerly and stops growing its tables, which no later call can raise, so a
+smaller estimate makes large games much slower (``docs/performance.md``)."""
 
 
 def make_manager(backend: str = "cudd", *, reorder: bool = False) -> Manager:
@@ -61,17 +56,18 @@ def make_manager(backend: str = "cudd", *, reorder: bool = False) -> Manager:
         manager = dd.autoref.BDD()
     else:
         raise InputError(
-            f"unknown BDD backend {backend!r}", hint=f"choose one of: {', '.join(BACKENDS)}"
+            f"unknown BDD backend {backend!r}", hint=f"choose one of: {', '.join(Backend)}"
         )
     manager.configure(reordering=reorder)
-    return manager
+    chosen: Manager = manager
+    return chosen
 
 
 def load_dd() -> None:
     """Import dd (both backends), without networkx; :func:`make_manager` does it when it makes
     the first manager. dd imports networkx, when it is installed, only for its own graph
-    conversions, which mtdra does not use; that import is 80 ms of the 360 ms that ``mtdra
-    synth`` took on a 16 x 16 grid. A module set to None in ``sys.modules`` makes its import
+    conversions, which mtdra does not use, and that import is a large part of a small solve's
+    start-up (``docs/performance.md``). A module set to None in ``sys.modules`` makes its import
     fail, so dd goes on without it; networkx is importable again afterwards (the strategy plots
     use it). ``mtdra synth`` calls this while it starts up (see ``mtdra.process``): importing
     dd makes tens of thousands of objects, which Python's collector would otherwise walk."""
@@ -93,8 +89,66 @@ def and_exists(manager: Manager, u: Node, v: Node, qvars: Sequence[str]) -> Node
     if type(manager).__module__ == "dd.cudd":
         import dd.cudd
 
-        return dd.cudd.and_exists(u, v, qvars)
+        product: Node = dd.cudd.and_exists(u, v, qvars)
+        return product
     return manager.exist(qvars, u & v)
+
+
+def disjunction(manager: Manager, nodes: Sequence[Node]) -> Node:
+    """The disjunction of ``nodes``, joined pairwise (cheaper than one by one into a BDD that
+    keeps growing)."""
+    layer = list(nodes)
+    if not layer:
+        return manager.false
+    while len(layer) > 1:
+        layer = [layer[k] | layer[k + 1] if k + 1 < len(layer) else layer[k]
+                 for k in range(0, len(layer), 2)]
+    return layer[0]
+
+
+def exactly_one(manager: Manager, nodes: Sequence[Node]) -> Node:
+    """Exactly one of ``nodes`` is true (a BDD linear in their number)."""
+    none, one = manager.true, manager.false
+    for x in nodes:
+        none, one = none & ~x, (one & ~x) | (none & x)
+    return one
+
+
+def node_lists(m: Manager, root: Node) -> tuple[list[int], list[int], list[int], int]:
+    """The BDD of ``root`` as lists: node 0 is the true constant; node k > 0 tests the
+    variable at ``level[k]`` and has the child edges ``low[k]`` and ``high[k]``. An edge is
+    ``2 * node + c``, c = 1 where it complements; the last item is the root's edge."""
+    true = m.true
+    index = {int(true): 0}
+    levels, lows, highs = [-1], [0], [0]
+    children: list[tuple[Node, Node]] = [(true, true)]
+
+    def regular(u: Node) -> Node:
+        return ~u if u.negated else u
+
+    todo = [regular(root)]
+    while todo:
+        u = todo.pop()
+        if int(u) in index:
+            continue
+        index[int(u)] = len(levels)
+        levels.append(u.level)
+        pair = (u.low, u.high)
+        children.append(pair)
+        lows.append(0)
+        highs.append(0)
+        for child in pair:
+            child = regular(child)
+            if int(child) not in index:
+                todo.append(child)
+
+    def edge(u: Node) -> int:
+        return 2 * index[int(regular(u))] + int(bool(u.negated))
+
+    for k in range(1, len(levels)):
+        low_child, high_child = children[k]
+        lows[k], highs[k] = edge(low_child), edge(high_child)
+    return levels, lows, highs, edge(root)
 
 
 def node_count(node: Node) -> int:

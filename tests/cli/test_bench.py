@@ -266,12 +266,12 @@ def test_the_profile_tables_classify_each_sample() -> None:
     assert "outside CUDD: 20.0%; in the Python interpreter: 10.0%" in text
     assert "| cudd_and_exists | 60.0% |" in text and "| __and__ | 20.0% |" in text
     # writing a symbolic strategy (mtdra synth --symbolic)
-    symbolic = ("main (mtdra/cli.py:73);dump_symbolic (mtdra/gr1/symbolic_strategy.py:170);"
+    symbolic = ("main (mtdra/cli.py:73);SymbolicStrategy.write (mtdra/gr1/symbolic_strategy.py:50);"
                 "bdd_json (mtdra/gr1/symbolic_strategy.py:220);_json_edge (mtdra/gr1/symbolic_"
                 "strategy.py:245) 1")
     assert "| write the file | 100.0% |" in tables(parse_raw([symbolic]))
-    groups = ("main (mtdra/cli.py:73);dump_symbolic (mtdra/gr1/symbolic_strategy.py:170);"
-              "expand_symbolic (mtdra/gr1/exclusive.py:560);let (dd/cudd.pyx:1203) 1")
+    groups = ("main (mtdra/cli.py:73);SymbolicStrategy.write (mtdra/gr1/symbolic_strategy.py:50);"
+              "expand_symbolic (mtdra/gr1/writeback.py:200);let (dd/cudd.pyx:1203) 1")
     assert "| extract: groups written back | 100.0% |" in tables(parse_raw([groups]))
 
 

@@ -150,24 +150,14 @@ def test_every_command_is_registered_under_its_own_name() -> None:
 
 
 def test_a_verdict_run_loads_no_extraction_code(tmp_path: Path) -> None:
-    # mtdra synth without -o imports the solver only; the extraction, the strategy file code
-    # and numpy are loaded by the phases that need them.
+    # mtdra synth without -o imports the solver only; the products' modules, the strategy
+    # file code and numpy are loaded by the steps that need them.
     code = ("import sys; from mtdra.cli import main; code = main(['synth', sys.argv[1]]); "
             "print(sorted(m for m in ('mtdra.gr1.extraction', 'mtdra.gr1.counter', "
-            "'mtdra.gr1.bulk', 'mtdra.strategy', 'numpy') if m in sys.modules)); "
+            "'mtdra.gr1.bulk', 'mtdra.gr1.moves', 'mtdra.gr1.relation', "
+            "'mtdra.gr1.symbolic_strategy', 'mtdra.gr1.writeback', 'mtdra.strategy', "
+            "'numpy') if m in sys.modules)); "
             "sys.exit(code)")
     out = subprocess.run([sys.executable, "-c", code, str(EXAMPLE)], capture_output=True,
                          text=True, check=True)
     assert out.stdout.strip().splitlines()[-1] == "[]"
-
-
-def test_the_lazy_names_of_gr1_resolve() -> None:
-    import mtdra.gr1
-    from mtdra.gr1 import solver
-
-    assert sorted(mtdra.gr1.__all__) == sorted(mtdra.gr1._MODULES)
-    for name in mtdra.gr1.__all__:
-        assert getattr(mtdra.gr1, name).__name__ == name
-    assert mtdra.gr1.solve is solver.solve
-    with pytest.raises(AttributeError, match="no attribute 'bogus'"):
-        _ = mtdra.gr1.bogus  # type: ignore[attr-defined]

@@ -24,7 +24,7 @@ from profiles import examples
 from mtdra.cli import main
 from mtdra.exporters import promela, smv_loop
 from mtdra.formats.strategy_file import read_strategy
-from mtdra.gr1 import synthesize
+from mtdra.gr1 import DEFAULT_OPTIONS, Products, synthesize
 from mtdra.inputs import load_spec_or_scenario
 from mtdra.spec.gr1spec import GR1Spec
 from mtdra.verify.strategy_check import check_strategy
@@ -135,7 +135,7 @@ def test_paper_example_closed_loop_is_proved_and_its_mutant_refuted(tmp_path: Pa
 def test_random_closed_loops_agree_with_the_verifier(spec: GR1Spec, tmp_path: Path) -> None:
     _tool("NUSMV", "NuSMV")
     _tool("SPIN", "spin")
-    strategy = synthesize(spec)
+    strategy = synthesize(spec, DEFAULT_OPTIONS, Products(strategy=True)).explicit()
     if strategy is None:
         return
     data = strategy.to_dict()
@@ -151,7 +151,7 @@ def test_a_revalued_state_is_refuted(tmp_path: Path) -> None:
 
     spec = parse_spec("spec t\nenv r : bool\nsys g : bool\nguarantee G (g' <-> r')\n"
                       "guarantee G F g\nassume G F r\n")
-    strategy = synthesize(spec)
+    strategy = synthesize(spec, DEFAULT_OPTIONS, Products(strategy=True)).explicit()
     assert strategy is not None
     data = strategy.to_dict()
     assert _check_both(spec, data, tmp_path) == (True, True)

@@ -13,7 +13,7 @@ from profiles import examples
 from mtdra.cli import main
 from mtdra.exporters import slugsin, structuredslugs
 from mtdra.exporters.slugs_import import SlugsImportError, read_slugsin, read_structuredslugs
-from mtdra.gr1 import solve
+from mtdra.gr1 import SolverOptions, solve
 from mtdra.inputs import load_spec_or_scenario
 from mtdra.spec import parse_spec
 from mtdra.spec.gr1spec import GR1Spec, Semantics
@@ -54,10 +54,10 @@ def test_round_trip_keeps_the_verdict_and_the_bdds(fmt: str, spec: GR1Spec) -> N
     for semantics in (Semantics.MEALY, Semantics.MOORE) if fmt == "structuredslugs" else (
             Semantics.MEALY,):
         try:
-            expected = solve(spec, semantics).realizable
+            expected = solve(spec, SolverOptions(semantics=semantics)).realizable
         except Exception:  # Moore refuses specs whose ρs reads x'; so must the copy.
             continue
-        assert solve(back, semantics).realizable == expected
+        assert solve(back, SolverOptions(semantics=semantics)).realizable == expected
     _same_game(spec, back)
 
 

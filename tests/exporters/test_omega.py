@@ -17,6 +17,7 @@ from hypothesis import HealthCheck, given, settings
 from profiles import examples
 
 from bench import omega_peer
+from mtdra.gr1 import SolverOptions
 from mtdra.gr1.solver import solve
 from mtdra.spec import ast
 from mtdra.spec.gr1spec import GR1Part, GR1Spec, Kind, Semantics
@@ -62,5 +63,5 @@ def omega_realizable(spec: GR1Spec, semantics: Semantics) -> bool:
 @given(data=gr1_specs(moore=True))
 def test_same_verdict_as_omega(semantics: Semantics, data: GR1Spec) -> None:
     spec = state_liveness(data)
-    ours = solve(spec, semantics=semantics).realizable
+    ours = solve(spec, SolverOptions(semantics=semantics)).realizable
     assert ours == omega_realizable(spec, semantics)

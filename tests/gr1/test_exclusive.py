@@ -19,27 +19,37 @@ from profiles import examples
 from scenario_gen import scenarios
 
 from mtdra.formats.strategy_file import read_strategy
-from mtdra.gr1 import counterstrategy, solve, synthesize
-from mtdra.gr1.exclusive import (
-    ExclusiveGroup,
-    _one_of,
-    compress,
-    expand_counterstrategy,
-    expand_strategy,
-    find_groups,
-    synthesize_exclusive,
-)
+from mtdra.gr1 import Products, SolverOptions, solve, synthesize
+from mtdra.gr1.counter import counterstrategy
+from mtdra.gr1.exclusive import ExclusiveGroup, compress, find_groups
+from mtdra.gr1.symbolic_strategy import symbolic_strategy
+from mtdra.gr1.writeback import expand_counterstrategy, expand_strategy, expand_symbolic
 from mtdra.scenario.generate import generate_onehot
 from mtdra.scenario.model import Capture, Rules, Scenario, load_scenario
 from mtdra.spec import parse_spec, print_expr
 from mtdra.spec.ast import Owner
 from mtdra.spec.gr1spec import GR1Spec, InitMode, Kind, Semantics, Variable
 from mtdra.strategy import ExplicitStrategy
+from mtdra.symbolic import exactly_one
 from mtdra.verify.objective import check_objective
 from mtdra.verify.strategy_check import check_strategy
 from mtdra.verify.symbolic_check import check_strategy_symbolically, check_symbolic_strategy
 
 ROOT = Path(__file__).resolve().parents[2]
+STRATEGY = Products(strategy=True)
+
+
+def solved_plainly(spec: GR1Spec, semantics: Semantics = Semantics.MEALY,
+          init: InitMode = InitMode.FORALL_EXISTS) -> ExplicitStrategy | None:
+    """The strategy of ``spec`` solved as written."""
+    options = SolverOptions(semantics=semantics, init=init, exclusive=False)
+    return synthesize(spec, options, STRATEGY).explicit()
+
+
+def with_groups(spec: GR1Spec, semantics: Semantics = Semantics.MEALY,
+                init: InitMode = InitMode.FORALL_EXISTS) -> ExplicitStrategy | None:
+    """The strategy of ``spec`` with its exclusive groups solved as integers."""
+    return synthesize(spec, SolverOptions(semantics=semantics, init=init), STRATEGY).explicit()
 PAPER = ROOT / "examples" / "paper_example1.yaml"
 
 def _plain_is_quick(scenario: Scenario) -> bool:
@@ -129,7 +139,7 @@ def test_singularity_constraints_become_true_and_nothing_else() -> None:
     # Same game: the winning region of the compressed spec, with and without the rewrite.
     kept = compress(spec, (dataclasses.replace(group, implied=()),))
     assert solve(compressed).realizable == solve(kept).realizable
-    first, second = synthesize(compressed), synthesize(kept)
+    first, second = solved_plainly(compressed), solved_plainly(kept)
     assert first is not None and second is not None
     assert first.to_json() == second.to_json()
 
@@ -198,21 +208,21 @@ def _verified(strategy: ExplicitStrategy | None, spec: GR1Spec, scenario: Scenar
 
 def test_paper_example_strategy_is_the_plain_one(paper: tuple[Scenario, GR1Spec]) -> None:
     scenario, spec = paper
-    text = _verified(synthesize_exclusive(spec), spec, scenario)
-    plain = synthesize(spec)
+    text = _verified(with_groups(spec), spec, scenario)
+    plain = solved_plainly(spec)
     assert plain is not None
     assert text == plain.to_json()
 
 
 def test_paper_example_moore_agrees(paper: tuple[Scenario, GR1Spec]) -> None:
     scenario, spec = paper
-    _verified(synthesize_exclusive(spec, Semantics.MOORE), spec, scenario)
-    assert solve(spec, Semantics.MOORE).realizable
+    _verified(with_groups(spec, Semantics.MOORE), spec, scenario)
+    assert solve(spec, SolverOptions(semantics=Semantics.MOORE)).realizable
 
 
 def test_runs_are_reproducible(paper: tuple[Scenario, GR1Spec]) -> None:
     _, spec = paper
-    first, second = synthesize_exclusive(spec), synthesize_exclusive(spec)
+    first, second = with_groups(spec), with_groups(spec)
     assert first is not None and second is not None
     assert first.to_json() == second.to_json()
     assert find_groups(spec) == find_groups(spec)
@@ -225,8 +235,8 @@ def test_random_one_hot_scenarios_agree(
     scenario: Scenario, semantics: Semantics, init: InitMode
 ) -> None:
     spec = parse_spec(generate_onehot(scenario))
-    plain = synthesize(spec, semantics, init)
-    strategy = synthesize_exclusive(spec, semantics, init)
+    plain = solved_plainly(spec, semantics, init)
+    strategy = with_groups(spec, semantics, init)
     assert (strategy is None) == (plain is None)
     if strategy is None or plain is None:
         return
@@ -248,8 +258,9 @@ def test_counterstrategies_expand_to_the_plain_one(
 ) -> None:
     spec = parse_spec(generate_onehot(scenario))
     groups = find_groups(spec)
-    original = solve(spec, semantics, early_stop=False)
-    compressed = solve(compress(spec, groups), semantics, early_stop=False)
+    original = solve(spec, SolverOptions(semantics=semantics), early_stop=False)
+    compressed = solve(compress(spec, groups), SolverOptions(semantics=semantics),
+                       early_stop=False)
     assert compressed.realizable == original.realizable
     if original.realizable:
         return
@@ -259,12 +270,11 @@ def test_counterstrategies_expand_to_the_plain_one(
 
 def _symbolic_files(spec: GR1Spec, folder: Path, semantics: Semantics, init: InitMode,
                     groups: tuple[ExclusiveGroup, ...]) -> tuple[Path, Path] | None:
-    from mtdra.gr1 import dump_symbolic
-
-    solution = solve(compress(spec, groups), semantics, init)
+    solution = solve(compress(spec, groups), SolverOptions(semantics=semantics, init=init))
     if not solution.realizable:
         return None
-    return dump_symbolic(solution, folder / "strategy.dd.json", spec, groups)
+    return expand_symbolic(symbolic_strategy(solution), spec, groups).write(
+        folder / "strategy.dd.json")
 
 
 @SLOW
@@ -297,7 +307,7 @@ def test_random_one_hot_symbolic_strategies_speak_of_the_booleans(
     ours, theirs = bdd.load(str(files[0])), bdd.load(str(plain[0]))
     exclusive = bdd.true
     for group in groups:
-        exclusive &= _one_of(bdd, [bdd.var(member) for member in group.members])
+        exclusive &= exactly_one(bdd, [bdd.var(member) for member in group.members])
     assert ours["winning"] == theirs["winning"] & exclusive
     del ours, theirs, exclusive
 
@@ -314,7 +324,7 @@ def test_expansion_renumbers_in_the_documented_order() -> None:
     # Number the codes the other way round: the choices differ from the plain solver's, but the
     # file is still a canonical, verified strategy of the original spec.
     flipped = tuple(dataclasses.replace(g, members=tuple(reversed(g.members))) for g in groups)
-    strategy = synthesize(compress(spec, flipped))
+    strategy = solved_plainly(compress(spec, flipped))
     assert strategy is not None
     expanded = expand_strategy(strategy, spec, flipped)
     data = json.loads(expanded.to_json())
@@ -324,7 +334,7 @@ def test_expansion_renumbers_in_the_documented_order() -> None:
     assert ids == list(range(len(ids)))
     keys = [(t.source, tuple(int(v) for v in t.inputs)) for t in expanded.transitions]
     assert keys == sorted(keys)
-    plain = synthesize(spec)
+    plain = solved_plainly(spec)
     assert plain is not None
     assert expanded.variables == plain.variables
     assert expanded.spec_text == plain.spec_text
@@ -336,12 +346,13 @@ def test_counterstrategy_of_a_staying_defender(semantics: Semantics) -> None:
     spec = parse_spec(generate_onehot(scenario))
     groups = find_groups(spec)
     assert len(groups) == 2
-    assert synthesize_exclusive(spec, semantics) is None
-    compressed = solve(compress(spec, groups), semantics, early_stop=False)
+    assert with_groups(spec, semantics) is None
+    compressed = solve(compress(spec, groups), SolverOptions(semantics=semantics),
+                       early_stop=False)
     assert not compressed.realizable
     expanded = expand_counterstrategy(counterstrategy(compressed), spec, groups)
     assert expanded.play
-    plain = counterstrategy(solve(spec, semantics, early_stop=False))
+    plain = counterstrategy(solve(spec, SolverOptions(semantics=semantics), early_stop=False))
     assert expanded.to_json() == plain.to_json()
     assert expanded.play_table() == plain.play_table()
 
@@ -350,7 +361,7 @@ def test_synth_solves_groups_as_integers_and_writes_the_same_files(tmp_path: Pat
     """`mtdra synth` uses the groups unless --no-exclusive; the files are the same bytes."""
     import io
 
-    from mtdra.commands.synth import SynthOptions, synth
+    from mtdra.commands.synth import Outputs, synth
 
     root = Path(__file__).resolve().parents[2] / "examples"
     for name, realizable in (("paper_example1.yaml", True), ("defender_may_stay.yaml", False)):
@@ -359,10 +370,10 @@ def test_synth_solves_groups_as_integers_and_writes_the_same_files(tmp_path: Pat
         for exclusive in (True, False):
             target = tmp_path / f"{name}.{exclusive}.json"
             out = io.StringIO()
-            options = SynthOptions(output=str(target) if realizable else None,
-                                   counterstrategy=None if realizable else str(target),
-                                   exclusive=exclusive)
-            assert synth(spec, options, out) == (0 if realizable else 1)
+            outputs = Outputs(strategy=str(target) if realizable else None,
+                              counterstrategy=None if realizable else str(target))
+            code = synth(spec, SolverOptions(exclusive=exclusive), outputs, out)
+            assert code == (0 if realizable else 1)
             report = out.getvalue()
             assert ("exclusive groups solved as integers: d (48 booleans), a (48 booleans)"
                     in report) == exclusive
@@ -375,7 +386,7 @@ def test_synth_writes_a_one_hot_symbolic_strategy_in_the_booleans(tmp_path: Path
     own variables, pass the verifier and are the same bytes on a second run."""
     import io
 
-    from mtdra.commands.synth import SynthOptions, synth
+    from mtdra.commands.synth import Outputs, synth
     from mtdra.verify.cli import main as verify
 
     spec = parse_spec(generate_onehot(load_scenario(PAPER)), "paper_example1.gr1")
@@ -384,7 +395,7 @@ def test_synth_writes_a_one_hot_symbolic_strategy_in_the_booleans(tmp_path: Path
         target = tmp_path / run / "strategy.dd.json"
         target.parent.mkdir()
         out = io.StringIO()
-        assert synth(spec, SynthOptions(symbolic=str(target)), out) == 0
+        assert synth(spec, SolverOptions(), Outputs(symbolic=str(target)), out) == 0
         assert "exclusive groups solved as integers: d (48 booleans), a (48 booleans)" in (
             out.getvalue())
         meta = json.loads(target.with_name(target.name + ".vars.json").read_text())

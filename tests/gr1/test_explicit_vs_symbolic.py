@@ -18,7 +18,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from profiles import examples
 
-from mtdra.gr1 import Solution, solve, synthesize
+from mtdra.gr1 import Products, Solution, SolverOptions, solve, synthesize
 from mtdra.gr1.solver import _Fixpoint
 from mtdra.spec.ast import BoolConst
 from mtdra.spec.gr1spec import GR1Spec, InitMode, Semantics
@@ -34,7 +34,7 @@ def _compare(spec: GR1Spec, semantics: Semantics, backend: str) -> None:
     oracle = explicit_solve(spec, semantics)
     for init in InitMode:
         expected = oracle.realizable(init)
-        solution = solve(spec, semantics=semantics, init=init, backend=backend)
+        solution = solve(spec, SolverOptions(semantics=semantics, init=init, backend=backend))
         assert solution.realizable == expected, (init, spec)
         if solution.complete:
             table, true = solution.game.table, solution.game.manager.true
@@ -43,7 +43,8 @@ def _compare(spec: GR1Spec, semantics: Semantics, backend: str) -> None:
                 if table.restrict(solution.winning, oracle.game.valuation(s)) == true
             }
             assert symbolic == oracle.winning, (init, spec)
-        strategy = synthesize(spec, semantics=semantics, init=init, backend=backend)
+        strategy = synthesize(spec, SolverOptions(semantics=semantics, init=init, backend=backend),
+                              Products(strategy=True)).explicit()
         assert (strategy is not None) == expected, (init, spec)
         if strategy is not None:
             result = check_strategy(json.loads(strategy.to_json()), spec)
@@ -74,9 +75,9 @@ def test_skipping_the_repeated_z_iteration_changes_nothing(
     data: st.DataObject, semantics: Semantics
 ) -> None:
     spec = data.draw(gr1_specs(moore=semantics is Semantics.MOORE), label="spec")
-    fast = solve(spec, semantics, early_stop=False)
+    fast = solve(spec, SolverOptions(semantics=semantics), early_stop=False)
     with patch.object(_Fixpoint, "repeats", lambda self, new_z: False):
-        full = solve(spec, semantics, early_stop=False)
+        full = solve(spec, SolverOptions(semantics=semantics), early_stop=False)
     assert fast.stats.z_iterations in (full.stats.z_iterations, full.stats.z_iterations - 1)
     assert _states(fast, fast.winning) == _states(full, full.winning)
     assert [[_states(fast, r) for r in rings] for rings in fast.y] == \
@@ -159,7 +160,8 @@ def test_the_checker_on_mutated_strategies(data: st.DataObject) -> None:
     the checker accepts keeps every reachable valuation in the brute-force winning region; and
     when it finds no safety-like violation, its liveness verdict is the product fixpoint's."""
     spec = data.draw(gr1_specs(min_sys_liveness=1), label="spec")
-    strategy = synthesize(spec, semantics=Semantics.MEALY, init=InitMode.FORALL_EXISTS)
+    options = SolverOptions(semantics=Semantics.MEALY, init=InitMode.FORALL_EXISTS)
+    strategy = synthesize(spec, options, Products(strategy=True)).explicit()
     if strategy is None:
         return
     mutant = json.loads(strategy.to_json())

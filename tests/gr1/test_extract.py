@@ -16,8 +16,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from profiles import examples
 
-from mtdra.gr1 import Solution, initial_states, solve
+from mtdra.gr1 import Solution, SolverOptions, solve
 from mtdra.gr1.bulk import extract_table
+from mtdra.gr1.moves import chosen_moves, initial_states, smallest_answers
 from mtdra.spec import parse_spec
 from mtdra.spec.gr1spec import InitMode, Semantics, Variable
 from mtdra.strategy import ExplicitStrategy
@@ -129,12 +130,13 @@ def _both_ways(spec_text_or_spec: object, semantics: Semantics, init: InitMode,
                backend: str) -> None:
     spec = (parse_spec(spec_text_or_spec) if isinstance(spec_text_or_spec, str)
             else spec_text_or_spec)
-    solution = solve(spec, semantics, init, backend, early_stop=False)
+    solution = solve(spec, SolverOptions(semantics=semantics, init=init, backend=backend),
+                     early_stop=False)
     if not solution.realizable:
         return
-    walked = extract_module.walk(solution)
+    walked = extract_module.walk(chosen_moves(solution))
     assert _as_lists(walked) == _point_by_point(solution)
-    table = extract_table(solution)
+    table = extract_table(chosen_moves(solution))
     if table is not None:
         assert "".join(table.json_chunks()) == walked.to_json()
         assert table.to_explicit() == walked
@@ -188,9 +190,10 @@ def test_the_file_is_written_in_pieces_the_same(tmp_path: Path,
                                                monkeypatch: pytest.MonkeyPatch) -> None:
     import mtdra.strategy
 
-    solution = solve(parse_spec(EXAMPLE), Semantics.MEALY, InitMode.FORALL_FORALL, "cudd")
-    table = extract_table(solution)
-    walked = extract_module.walk(solution)
+    solution = solve(parse_spec(EXAMPLE), SolverOptions(
+        semantics=Semantics.MEALY, init=InitMode.FORALL_FORALL, backend="cudd"))
+    table = extract_table(chosen_moves(solution))
+    walked = extract_module.walk(chosen_moves(solution))
     assert table is not None and table.state_count > 3
     whole = walked.to_json()
     monkeypatch.setattr(mtdra.strategy, "CHUNK", 2)  # several pieces of states and transitions
@@ -203,9 +206,10 @@ def test_the_file_is_written_in_pieces_the_same(tmp_path: Path,
 def test_states_too_wide_to_pack_are_walked() -> None:
     wide = "env e : 0..1\n" + "".join(f"sys s{k} : 0..3\n" for k in range(32)) + (
         "guarantee G F s0 = e\n")
-    solution = solve(parse_spec(wide), Semantics.MEALY, InitMode.FORALL_EXISTS, "cudd")
+    solution = solve(parse_spec(wide), SolverOptions(semantics=Semantics.MEALY,
+                                                     init=InitMode.FORALL_EXISTS, backend="cudd"))
     assert solution.realizable
-    assert extract_table(solution) is None  # 65 bits of values
+    assert extract_table(chosen_moves(solution)) is None  # 65 bits of values
     assert len(extract_module.extract(solution).states) > 0
 
 
@@ -231,5 +235,5 @@ def test_the_smallest_answers_keep_the_least_answer_of_each_state(
             relation |= cube("s", s, 2) & cube("y", y, 3)
         if answers:
             expected |= cube("s", s, 2) & cube("y", min(answers), 3)
-    chosen = extract_module.smallest_answers(m, relation, ["y0", "y1", "y2"])
+    chosen = smallest_answers(m, relation, ["y0", "y1", "y2"])
     assert chosen == expected

@@ -10,7 +10,9 @@ from hypothesis import strategies as st
 from profiles import examples
 
 from mtdra.errors import SpecError
-from mtdra.gr1 import counterstrategy, env_fixpoint, extract, solve
+from mtdra.gr1 import SolverOptions, solve
+from mtdra.gr1.counter import counterstrategy, env_fixpoint
+from mtdra.gr1.extraction import extract
 from mtdra.spec.ast import (
     Arith,
     ArithOp,
@@ -196,7 +198,8 @@ def _id(case: Case) -> str:
 @pytest.mark.parametrize("case", CASES, ids=_id)
 def test_classic_verdicts(case: Case, backend: str) -> None:
     for early_stop in (True, False):
-        solution = solve(case.spec, case.semantics, case.init, backend, early_stop=early_stop)
+        solution = solve(case.spec, SolverOptions(semantics=case.semantics, init=case.init,
+                                                  backend=backend), early_stop=early_stop)
         assert solution.realizable is case.realizable
     if case.realizable:
         strategy = extract(solution)
@@ -211,20 +214,21 @@ def test_moore_rejects_reading_next_env_values(backend: str) -> None:
     with pytest.raises(SpecError, match="Moore"):
         solve(ONLY_LIVENESS_SAFETY.__class__(
             "bad", ONLY_LIVENESS_SAFETY.variables,
-            (guarantee(S, imp(x(n("g")), x(n("r")))),)), MO, backend=backend)
+            (guarantee(S, imp(x(n("g")), x(n("r")))),)), SolverOptions(semantics=MO,
+                                                                       backend=backend))
 
 
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_no_env_liveness_skips_the_x_fixpoint(backend: str) -> None:
-    solution = solve(COUNTER_RESET, backend=backend)
+    solution = solve(COUNTER_RESET, SolverOptions(backend=backend))
     # One cpre per y iteration when there is no assumption to violate.
     assert solution.stats.x_iterations == solution.stats.y_iterations
 
 
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_early_stop_is_reported(backend: str) -> None:
-    solution = solve(ONLY_LIVENESS, backend=backend)
-    full = solve(ONLY_LIVENESS, backend=backend, early_stop=False)
+    solution = solve(ONLY_LIVENESS, SolverOptions(backend=backend))
+    full = solve(ONLY_LIVENESS, SolverOptions(backend=backend), early_stop=False)
     assert not solution.realizable and not full.realizable
     assert full.complete and not solution.complete
     # Stopped early, the winning set is an over-approximation of W.
@@ -235,7 +239,8 @@ def test_early_stop_is_reported(backend: str) -> None:
 
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_losing_play_of_only_liveness_is_a_lasso_without_grants(backend: str) -> None:
-    counter = counterstrategy(solve(ONLY_LIVENESS, backend=backend, early_stop=False))
+    counter = counterstrategy(solve(ONLY_LIVENESS, SolverOptions(backend=backend),
+                                    early_stop=False))
     assert counter.loop_start is not None
     g = [v.name for v in counter.variables].index("g")
     assert not any(counter.steps[k].values[g] for k in counter.play[counter.loop_start:])
@@ -244,7 +249,7 @@ def test_losing_play_of_only_liveness_is_a_lasso_without_grants(backend: str) ->
 
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_system_deadlock_play_ends_in_a_dead_end(backend: str) -> None:
-    counter = counterstrategy(solve(SYS_DEADLOCK, backend=backend))
+    counter = counterstrategy(solve(SYS_DEADLOCK, SolverOptions(backend=backend)))
     assert counter.loop_start is None
     assert counter.steps[counter.play[-1]].dead_end
 
@@ -291,8 +296,10 @@ def random_specs(draw: st.DrawFn) -> GR1Spec:
 def test_warm_start_duality_and_extraction_agree(
     backend: str, spec_: GR1Spec, semantics: Semantics
 ) -> None:
-    cold = solve(spec_, semantics, backend=backend, early_stop=False, warm_start=False)
-    warm = solve(spec_, semantics, backend=backend, early_stop=False, warm_start=True)
+    cold = solve(spec_, SolverOptions(semantics=semantics, backend=backend, warm_start=False),
+                 early_stop=False)
+    warm = solve(spec_, SolverOptions(semantics=semantics, backend=backend, warm_start=True),
+                 early_stop=False)
     # Different managers: compare the winning states explicitly.
     states = list(cold.game.table.enumerate(cold.winning, spec_.variables))
     assert states == list(warm.game.table.enumerate(warm.winning, spec_.variables))

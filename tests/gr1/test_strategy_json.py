@@ -13,8 +13,11 @@ from gen import gr1_specs
 from hypothesis import HealthCheck, given, settings
 from profiles import examples
 
-from mtdra.commands.synth import SynthOptions, synth
-from mtdra.gr1 import dump_symbolic, extract, solve, strategy_relation, synthesize
+from mtdra.commands.synth import Outputs, synth
+from mtdra.gr1 import DEFAULT_OPTIONS, Products, SolverOptions, solve, synthesize
+from mtdra.gr1.extraction import extract
+from mtdra.gr1.relation import strategy_relation
+from mtdra.gr1.symbolic_strategy import symbolic_strategy
 from mtdra.spec.ast import (
     Arith,
     ArithOp,
@@ -127,7 +130,8 @@ def validate(value: Any, schema: dict[str, Any], where: str = "$") -> None:
 
 
 def test_validator_rejects_a_broken_document() -> None:
-    good = json.loads(synthesize(ARBITER, backend="autoref").to_json())  # type: ignore[union-attr]
+    good = json.loads(synthesize(ARBITER, SolverOptions(backend="autoref"),
+                                 Products(strategy=True)).explicit().to_json())  # type: ignore[union-attr]
     validate(good, _schema())
     for broken in ({**good, "version": 2}, {**good, "extra": 1},
                    {k: v for k, v in good.items() if k != "goals"}):
@@ -141,7 +145,8 @@ def test_validator_rejects_a_broken_document() -> None:
 def test_strategy_json_follows_the_schema(
     backend: str, semantics: Semantics, init: InitMode
 ) -> None:
-    strategy = synthesize(ARBITER, semantics, init, backend)
+    strategy = synthesize(ARBITER, SolverOptions(semantics=semantics, init=init, backend=backend),
+                          Products(strategy=True)).explicit()
     assert strategy is not None
     document = json.loads(strategy.to_json())
     validate(document, _schema())
@@ -161,7 +166,8 @@ def test_strategy_json_follows_the_schema(
 
 @pytest.mark.parametrize("semantics", list(Semantics))
 def test_strategy_json_is_byte_identical_across_runs_and_backends(semantics: Semantics) -> None:
-    texts = {synthesize(ARBITER, semantics, backend=b).to_json()  # type: ignore[union-attr]
+    texts = {synthesize(ARBITER, SolverOptions(semantics=semantics, backend=b),
+                        Products(strategy=True)).explicit().to_json()  # type: ignore[union-attr]
              for b in BACKENDS for _ in range(2)}
     assert len(texts) == 1
     (text,) = texts
@@ -171,7 +177,8 @@ def test_strategy_json_is_byte_identical_across_runs_and_backends(semantics: Sem
 @pytest.mark.parametrize("backend", BACKENDS)
 @pytest.mark.parametrize("semantics", list(Semantics))
 def test_strategy_structure(backend: str, semantics: Semantics) -> None:
-    strategy = synthesize(ARBITER, semantics, backend=backend)
+    strategy = synthesize(ARBITER, SolverOptions(semantics=semantics, backend=backend),
+                          Products(strategy=True)).explicit()
     assert strategy is not None
     document = json.loads(strategy.to_json())
     states, transitions = document["states"], document["transitions"]
@@ -202,7 +209,7 @@ def test_strategy_structure(backend: str, semantics: Semantics) -> None:
 
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_symbolic_strategy_contains_the_explicit_one(backend: str, tmp_path: Path) -> None:
-    solution = solve(ARBITER, backend=backend)
+    solution = solve(ARBITER, SolverOptions(backend=backend))
     strategy = extract(solution)
     relations = strategy_relation(solution)
     table = solution.game.table
@@ -213,7 +220,7 @@ def test_symbolic_strategy_contains_the_explicit_one(backend: str, tmp_path: Pat
                               dict(zip(names, source.values, strict=True)))
         step = table.restrict(step, dict(zip(names, target.values, strict=True)), primed=True)
         assert step == solution.game.manager.true
-    bdd_file, vars_file = dump_symbolic(solution, tmp_path / "strategy.bdd.json")
+    bdd_file, vars_file = symbolic_strategy(solution).write(tmp_path / "strategy.bdd.json")
     assert set(json.loads(bdd_file.read_text())["roots"]) == {
         "winning", "strategy[0]", "strategy[1]", "goal[0]", "goal[1]"}
     meta = json.loads(vars_file.read_text())
@@ -224,29 +231,31 @@ def test_synth_command_writes_only_what_applies(tmp_path: Path) -> None:
     out = tmp_path / "strategy.json"
     counter = tmp_path / "counter.json"
     log = io.StringIO()
-    options = SynthOptions(output=str(out), counterstrategy=str(counter), backend="autoref")
-    assert synth(ARBITER, options, log) == 0
-    assert out.read_text() == synthesize(ARBITER, backend="autoref").to_json()  # type: ignore[union-attr]
+    options = SolverOptions(backend="autoref")
+    outputs = Outputs(strategy=str(out), counterstrategy=str(counter))
+    assert synth(ARBITER, options, outputs, log) == 0
+    assert out.read_text() == synthesize(ARBITER, SolverOptions(backend="autoref"),
+                                         Products(strategy=True)).explicit().to_json()  # type: ignore[union-attr]
     assert not counter.exists()
     assert "realizable" in log.getvalue() and "iterations" in log.getvalue()
     assert [p.name for p in tmp_path.iterdir()] == ["strategy.json"]  # no temporary left
     out.unlink()
     log = io.StringIO()
-    assert synth(UNREALIZABLE, options, log) == 1
+    assert synth(UNREALIZABLE, options, outputs, log) == 1
     assert not out.exists()
     first = counter.read_text()
     document = json.loads(first)
     assert document["format"] == "mtdra-counterstrategy"
     assert document["play"]["loop_start"] is not None
     assert "unrealizable" in log.getvalue() and "forever" in log.getvalue()
-    assert synth(UNREALIZABLE, options, io.StringIO()) == 1
+    assert synth(UNREALIZABLE, options, outputs, io.StringIO()) == 1
     assert counter.read_text() == first
 
 
 @settings(max_examples=examples(150), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(spec=gr1_specs())
 def test_the_fast_layout_is_what_json_dumps_writes(spec: GR1Spec) -> None:
-    strategy = synthesize(spec)
+    strategy = synthesize(spec, DEFAULT_OPTIONS, Products(strategy=True)).explicit()
     if strategy is None:
         return
     assert strategy.to_json() == json.dumps(strategy.to_dict(), indent=1) + "\n"

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from mtdra.errors import InputError
-from mtdra.gr1 import solve
+from mtdra.gr1 import SolverOptions, solve
 from mtdra.scenario.generate import generate, generate_literal
 from mtdra.scenario.insights import explain
 from mtdra.scenario.model import (
@@ -89,7 +89,8 @@ CASES = [
                          or "paper-rules")
 def test_encodings_agree(rules: dict[str, object], semantics: Semantics) -> None:
     scenario = dataclasses.replace(_small(**rules), semantics=semantics)
-    verdicts = {enc: solve(parse_spec(generate(scenario, enc)), semantics=semantics).realizable
+    verdicts = {enc: solve(parse_spec(generate(scenario, enc)),
+                           SolverOptions(semantics=semantics)).realizable
                 for enc in ("int", "onehot")}
     assert verdicts["int"] == verdicts["onehot"]
 
@@ -98,8 +99,8 @@ def test_paper_example_verdicts() -> None:
     paper = load_scenario(PAPER)
     stays = load_scenario(ROOT / "examples" / "defender_may_stay.yaml")
     for semantics in Semantics:
-        assert solve(parse_spec(generate(paper)), semantics=semantics).realizable
-        assert not solve(parse_spec(generate(stays)), semantics=semantics).realizable
+        assert solve(parse_spec(generate(paper)), SolverOptions(semantics=semantics)).realizable
+        assert not solve(parse_spec(generate(stays)), SolverOptions(semantics=semantics)).realizable
 
 
 def test_literal_only_for_the_paper_rules() -> None:
@@ -152,6 +153,6 @@ def test_encodings_agree_with_optimal_rules(rules: dict[str, object],
                                    optimal=OptimalRules(enabled=True, alpha=1.0, beta=5.0))
     texts = {enc: generate(scenario, enc) for enc in ("int", "onehot")}
     assert all("guarantee phi_a_opt:" in text for text in texts.values())
-    verdicts = {enc: solve(parse_spec(text), semantics=semantics).realizable
+    verdicts = {enc: solve(parse_spec(text), SolverOptions(semantics=semantics)).realizable
                 for enc, text in texts.items()}
     assert verdicts["int"] == verdicts["onehot"]

@@ -17,7 +17,7 @@ from profiles import examples
 from scenario_gen import scenarios
 
 from mtdra.errors import InputError
-from mtdra.gr1 import solve
+from mtdra.gr1 import SolverOptions, solve
 from mtdra.scenario import generate as generate_module
 from mtdra.scenario.generate import generate_int
 from mtdra.scenario.model import Capture, OptimalRules, Rules, Scenario, load_scenario
@@ -148,7 +148,8 @@ def _symbolic_verdict(text: str, scenario: Scenario,
                       states: frozenset[GameState]) -> tuple[bool, set[GameState]]:
     """Solve the generated spec; its verdict and which of ``states`` its W contains. Only plain
     values leave this function, so no BDD node outlives its manager in a failing test."""
-    solution = solve(parse_spec(text), semantics=scenario.semantics, early_stop=False)
+    solution = solve(parse_spec(text), SolverOptions(semantics=scenario.semantics),
+                     early_stop=False)
     table, true = solution.game.table, solution.game.manager.true
     inside = {s for s in states
               if table.restrict(solution.winning, _valuation(scenario, s)) == true}
@@ -205,7 +206,7 @@ def test_reference_equals_onehot_generate_and_solve(scenario: Scenario) -> None:
     except InputError:
         assume(False)
         return
-    realizable = solve(parse_spec(text), semantics=scenario.semantics).realizable
+    realizable = solve(parse_spec(text), SolverOptions(semantics=scenario.semantics)).realizable
     assert realizable == scenario_realizable(scenario), text
 
 

@@ -11,7 +11,7 @@ from hypothesis import HealthCheck, assume, given, settings
 from profiles import examples
 from scenario_gen import scenarios
 
-from mtdra.gr1 import synthesize
+from mtdra.gr1 import Products, SolverOptions, synthesize
 from mtdra.scenario.generate import generate_int, generate_onehot
 from mtdra.scenario.model import Capture, Cell, Scenario
 from mtdra.spec import parse_spec
@@ -73,10 +73,13 @@ def test_onehot_strategies_are_integer_strategies(scenario: Scenario) -> None:
     # The plain one-hot solve of two defenders with swap capture can take minutes even on
     # 3 x 3 (tests/gr1/test_exclusive.py covers that case through the exclusive groups).
     assume(len(scenario.defenders) == 1 or scenario.rules.capture is not Capture.SWAP)
-    onehot = synthesize(parse_spec(generate_onehot(scenario)), semantics=scenario.semantics)
+    onehot = synthesize(parse_spec(generate_onehot(scenario)),
+                        SolverOptions(semantics=scenario.semantics),
+                        Products(strategy=True)).explicit()
     integer_text = generate_int(scenario)
     if onehot is None:
-        assert synthesize(parse_spec(integer_text), semantics=scenario.semantics) is None
+        assert synthesize(parse_spec(integer_text), SolverOptions(semantics=scenario.semantics),
+                          Products(strategy=True)).explicit() is None
         return
     mapped = _mapped(json.loads(onehot.to_json()), integer_text, scenario)
     result = check_strategy(mapped, parse_spec(integer_text))

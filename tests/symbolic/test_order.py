@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from profiles import examples
 from scenario_gen import scenarios
 
-from mtdra.gr1 import solve
+from mtdra.gr1 import SolverOptions, solve
 from mtdra.gr1.extraction import extract
 from mtdra.scenario.generate import generate
 from mtdra.scenario.model import Capture, Rules, Scenario
@@ -89,7 +89,8 @@ def test_group_digits_alternate_by_weight() -> None:
 def _same_result(spec: GR1Spec, semantics: Semantics) -> None:
     results = []
     for order in ("index", "related"):
-        solution = solve(spec, semantics, InitMode.FORALL_EXISTS, early_stop=False, order=order)
+        solution = solve(spec, SolverOptions(semantics=semantics, init=InitMode.FORALL_EXISTS,
+                                             order=order), early_stop=False)
         strategy = extract(solution).to_json() if solution.realizable else None
         results.append((solution.realizable, strategy))
     assert results[0] == results[1]

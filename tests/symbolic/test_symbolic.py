@@ -294,7 +294,8 @@ def test_dd_is_imported_without_networkx_and_networkx_still_imports() -> None:
 def test_a_cudd_manager_starts_with_a_small_computed_table_that_grows(tmp_path: Path) -> None:
     import warnings
 
-    from mtdra.gr1 import solve, strategy_relation
+    from mtdra.gr1 import solve
+    from mtdra.gr1.relation import strategy_relation
     from mtdra.scenario.generate import generate_int
     from mtdra.scenario.model import load_scenario
     from mtdra.spec import parse_spec

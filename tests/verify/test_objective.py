@@ -17,7 +17,7 @@ from profiles import examples
 from scenario_gen import scenarios
 
 from mtdra.errors import InputError
-from mtdra.gr1 import synthesize
+from mtdra.gr1 import Products, SolverOptions, synthesize
 from mtdra.scenario.generate import generate_int, generate_onehot
 from mtdra.scenario.model import Capture, Rules, Scenario, load_scenario
 from mtdra.spec import parse_spec
@@ -39,7 +39,8 @@ SETTINGS = settings(max_examples=examples(60), deadline=None,
 def strategy_of(scenario: Scenario, onehot: bool = False) -> dict[str, Any] | None:
     """The synthesized strategy of the generated spec as parsed JSON, None if unrealizable."""
     text = (generate_onehot if onehot else generate_int)(scenario)
-    strategy = synthesize(parse_spec(text), semantics=scenario.semantics)
+    strategy = synthesize(parse_spec(text), SolverOptions(semantics=scenario.semantics),
+                          Products(strategy=True)).explicit()
     return None if strategy is None else json.loads(strategy.to_json())
 
 

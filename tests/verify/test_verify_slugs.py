@@ -26,7 +26,7 @@ from profiles import examples
 from mtdra.errors import InputError
 from mtdra.exporters.slugsin import export_spec
 from mtdra.formats.slugs_names import bit_names, to_slugs
-from mtdra.gr1 import synthesize
+from mtdra.gr1 import Products, SolverOptions, synthesize
 from mtdra.scenario.generate import generate_int
 from mtdra.scenario.model import load_scenario
 from mtdra.spec import parse_spec
@@ -231,7 +231,8 @@ def test_our_strategies_in_slugs_format_are_verified_and_mutants_are_not(
     data: st.DataObject,
 ) -> None:
     spec = data.draw(gr1_specs(), label="spec")
-    strategy = synthesize(spec, semantics=Semantics.MEALY)
+    strategy = synthesize(spec, SolverOptions(semantics=Semantics.MEALY),
+                          Products(strategy=True)).explicit()
     if strategy is None:
         return
     ours = json.loads(strategy.to_json())
@@ -272,7 +273,8 @@ def test_real_slugs_strategies_for_random_specs_are_verified(
     done = subprocess.run([SLUGS, "--explicitStrategy", "--jsonOutput", str(source)],
                           capture_output=True, text=True, timeout=60, check=False)
     realizable = "Specification is realizable" in done.stderr + done.stdout
-    assert realizable == (synthesize(spec, semantics=Semantics.MEALY) is not None)
+    assert realizable == (synthesize(spec, SolverOptions(semantics=Semantics.MEALY),
+                                     Products(strategy=True)).explicit() is not None)
     event("realizable" if realizable else "unrealizable")
     if realizable:
         result = check_strategy(from_slugs(json.loads(done.stdout), spec, "", None), spec)

@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 from profiles import examples
 
 from mtdra.errors import InputError
-from mtdra.gr1 import synthesize
+from mtdra.gr1 import DEFAULT_OPTIONS, Products, synthesize
 from mtdra.spec import parse_spec
 from mtdra.spec.gr1spec import GR1Spec
 from mtdra.verify.cli import main
@@ -566,7 +566,7 @@ def test_breaking_the_memory_starves_a_goal() -> None:
     hub y = 0: at the hub only the strategy's memory says which road to take. Merge the states
     that differ only in memory (every move goes to the state of the same values with the
     lowest memory) and the strategy keeps taking one road."""
-    strategy = synthesize(HUB)
+    strategy = synthesize(HUB, DEFAULT_OPTIONS, Products(strategy=True)).explicit()
     assert strategy is not None
     data = json.loads(strategy.to_json())
     assert check_strategy(data, HUB).ok

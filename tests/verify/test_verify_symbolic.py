@@ -23,7 +23,7 @@ from profiles import examples
 from test_verify_strategy import merge_memory
 
 from mtdra.formats.strategy_file import read_strategy
-from mtdra.gr1 import synthesize
+from mtdra.gr1 import DEFAULT_OPTIONS, Products, SolverOptions, synthesize
 from mtdra.scenario.generate import generate_onehot
 from mtdra.scenario.model import load_scenario
 from mtdra.spec import parse_spec
@@ -128,7 +128,8 @@ def test_symbolic_and_explicit_modes_agree(data: st.DataObject, starve: bool) ->
     spec = data.draw(gr1_specs(min_sys_liveness=1, moore=semantics is Semantics.MOORE,
                                max_env_bits=3, max_sys_bits=3), label="spec")
     init = data.draw(st.sampled_from(InitMode), label="init")
-    strategy = synthesize(spec, semantics=semantics, init=init)
+    strategy = synthesize(spec, SolverOptions(semantics=semantics, init=init),
+                          Products(strategy=True)).explicit()
     if strategy is None:
         return
     ours = json.loads(strategy.to_json())
@@ -140,7 +141,7 @@ def test_symbolic_and_explicit_modes_agree(data: st.DataObject, starve: bool) ->
 def test_the_paper_example_in_one_hot_propositions_is_verified() -> None:
     text = generate_onehot(load_scenario(ROOT / "examples" / "paper_example1.yaml"))
     spec = parse_spec(text)
-    strategy = synthesize(spec)
+    strategy = synthesize(spec, DEFAULT_OPTIONS, Products(strategy=True)).explicit()
     assert strategy is not None
     result = check_strategy_symbolically(read_strategy(json.loads(strategy.to_json()), spec),
                                          spec)
@@ -149,7 +150,7 @@ def test_the_paper_example_in_one_hot_propositions_is_verified() -> None:
 
 def test_breaking_the_memory_starves_a_goal_in_symbolic_mode() -> None:
     spec = parse_spec(HUB_TEXT, "hub.gr1")
-    strategy = synthesize(spec)
+    strategy = synthesize(spec, DEFAULT_OPTIONS, Products(strategy=True)).explicit()
     assert strategy is not None
     data = json.loads(strategy.to_json())
     merge_memory(data)
@@ -161,7 +162,7 @@ def test_breaking_the_memory_starves_a_goal_in_symbolic_mode() -> None:
 
 def test_cli_symbolic_mode(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     spec = parse_spec(HUB_TEXT, "hub.gr1")
-    strategy = synthesize(spec)
+    strategy = synthesize(spec, DEFAULT_OPTIONS, Products(strategy=True)).explicit()
     assert strategy is not None
     path = tmp_path / "hub.json"
     path.write_text(strategy.to_json(), encoding="utf-8")

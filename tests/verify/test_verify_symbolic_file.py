@@ -16,8 +16,9 @@ from hypothesis import strategies as st
 from profiles import examples
 
 from mtdra.errors import InputError
-from mtdra.gr1 import dump_symbolic, solve
-from mtdra.gr1.symbolic_strategy import bdd_json, strategy_relation
+from mtdra.gr1 import SolverOptions, solve
+from mtdra.gr1.relation import strategy_relation
+from mtdra.gr1.symbolic_strategy import bdd_json, symbolic_strategy
 from mtdra.spec import parse_spec
 from mtdra.spec.gr1spec import GR1Spec, InitMode, Semantics
 from mtdra.verify.cli import main
@@ -31,10 +32,10 @@ HUB = parse_spec(HUB_TEXT, "hub.gr1")
 
 def dump(spec: GR1Spec, folder: Path, semantics: Semantics = Semantics.MEALY,
          init: InitMode = InitMode.FORALL_EXISTS) -> tuple[Path, Path] | None:
-    solution = solve(spec, semantics=semantics, init=init)
+    solution = solve(spec, SolverOptions(semantics=semantics, init=init))
     if not solution.realizable:
         return None
-    return dump_symbolic(solution, folder / "strategy.dd.json")
+    return symbolic_strategy(solution).write(folder / "strategy.dd.json")
 
 
 def meta_of(path: Path) -> dict[str, Any]:
@@ -160,7 +161,7 @@ def test_bdd_json_of_random_strategies_is_dds_dump_renumbered(spec: GR1Spec,
 def both_dumps(spec: GR1Spec, backend: str) -> tuple[str, str]:
     """``bdd_json`` and ``dd_dump`` of the strategy's BDDs ("" twice if there is none), in a
     function of its own so that every node is released with the manager that holds it."""
-    solution = solve(spec, backend=backend)
+    solution = solve(spec, SolverOptions(backend=backend))
     if not solution.realizable:
         return "", ""
     roots = {"winning": solution.winning, "not winning": ~solution.winning}
