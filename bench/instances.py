@@ -22,6 +22,9 @@ from typing import Any
 
 import yaml
 
+from bench.omega_peer import write_translation
+from mtdra.cli import main as mtdra
+
 ROOT = Path(__file__).resolve().parent.parent
 PAPER_EXAMPLE = ROOT / "examples" / "paper_example1.yaml"
 MIN_GRID = 4
@@ -99,8 +102,6 @@ def prepare(instance: Instance, folder: Path, *, slugs: bool, omega: bool) -> Fi
     The spec and the Slugs file are written by the ``mtdra`` command line, in this process.
     Raises ``RuntimeError`` if a command fails (a bug of the generator, not of the user).
     """
-    from mtdra.cli import main as mtdra
-
     folder.mkdir(parents=True, exist_ok=True)
     scenario = folder / f"{instance.name}.yaml"
     scenario.write_text(scenario_text(instance), encoding="utf-8")
@@ -114,8 +115,6 @@ def prepare(instance: Instance, folder: Path, *, slugs: bool, omega: bool) -> Fi
                "export --format slugsin", spec)
     omega_file = None
     if omega:
-        from bench.omega_peer import write_translation
-
         omega_file = folder / f"{instance.name}.omega.json"
         write_translation(spec, instance.semantics, omega_file)
     return Files(scenario, spec, slugsin, omega_file)

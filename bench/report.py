@@ -161,6 +161,7 @@ def write_runs_csv(path: Path, records: Sequence[RunRecord]) -> None:
 def write_plot(path: Path, results: Sequence[Result], timeout: float | None) -> None:
     """Median time against grid size on the scaling family, one line per tool and phase
     (log scale on both axes); a timeout is a cross on the dotted time-limit line."""
+    # Here only: matplotlib is slow to import, and the backend is chosen before pyplot loads.
     import matplotlib
 
     matplotlib.use("Agg")

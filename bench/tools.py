@@ -22,6 +22,7 @@ this checkout's code under the runner's own interpreter; see :func:`python_comma
 
 from __future__ import annotations
 
+import compileall
 import importlib
 import os
 import re
@@ -94,9 +95,7 @@ def compile_sources(root: Path = ROOT) -> None:
     """Byte-compile this checkout's packages, as pip does when it installs a package, so that
     no measured run compiles them. An editable install compiles on first import, and not at
     all where ``PYTHONDONTWRITEBYTECODE`` is set: then every run would compile mtdra's
-    modules again, about 40 ms of a 0.2 s run."""
-    import compileall
-
+    modules again, a large part of a short run."""
     for package in PACKAGES:
         if (root / package).is_dir():
             compileall.compile_dir(root / package, quiet=1)

@@ -39,7 +39,8 @@ def check_file(path: str | os.PathLike[str], inputs: Iterable[str | os.PathLike[
                ) -> str:
     """``path`` as text if a command may write its output there (see the module docstring);
     otherwise an :class:`InputError` that says why. ``inputs`` are the files the command
-    reads. (Paths are handled as text here: ``pathlib`` costs the programs' start 6 ms.)"""
+    reads. (Paths are handled as text here, so that writing a file does not load ``pathlib``,
+    which would lengthen the programs' start.)"""
     text = os.fspath(path)
     if not text:
         raise InputError("cannot write: the output path is empty", filename="''")
@@ -75,7 +76,7 @@ def check_file(path: str | os.PathLike[str], inputs: Iterable[str | os.PathLike[
 def check_folder(path: str | os.PathLike[str]) -> Path:
     """The output folder ``path``, created with its parents if missing; an
     :class:`InputError` if it cannot be."""
-    from pathlib import Path
+    from pathlib import Path  # here only: at the top it would lengthen every program's start
 
     text = os.fspath(path)
     if not text:

@@ -28,10 +28,12 @@ import argparse
 import os
 import signal
 import sys
+import traceback
 from collections.abc import Callable
 from types import FrameType
 from typing import IO, Any, NoReturn
 
+import mtdra
 from mtdra.errors import MtdraError
 from mtdra.resources import ResourceExhausted, exhausted_in_bdd_library
 
@@ -91,8 +93,6 @@ class VersionAction(argparse.Action):
 
     def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
                  values: object, option_string: str | None = None) -> None:
-        import mtdra
-
         sys.stdout.write(f"{parser.prog} {mtdra.__version__}\n")
         parser.exit()
 
@@ -138,8 +138,6 @@ def _run(prog: str, main: Callable[[], int], debug: bool) -> int:
 
 def _release(error: BaseException) -> None:
     """Drop the frames that ``error`` and the exceptions chained to it hold."""
-    import traceback
-
     seen: set[int] = set()
     pending: list[BaseException | None] = [error]
     while pending:
@@ -185,8 +183,6 @@ def _answer(prog: str, error: BaseException, debug: bool) -> int:
 def _internal(prog: str, error: BaseException, debug: bool) -> int:
     err = sys.stderr
     if debug:
-        import traceback  # only here: with textwrap, it costs every start 3 ms
-
         text = "".join(traceback.format_exception(error))
         _report(err, text.rstrip("\n"), EXIT_INTERNAL)
     return _report(err, f"{prog}: internal error: {type(error).__name__}: {error}"

@@ -24,6 +24,9 @@ import subprocess
 import sys
 from pathlib import Path
 
+import lark
+from lark.tools.standalone import gen_standalone
+
 ROOT = Path(__file__).resolve().parent.parent
 GRAMMAR = ROOT / "grammar" / "mtdra.lark"
 TARGET = ROOT / "mtdra" / "spec" / "lalr_parser.py"
@@ -39,9 +42,6 @@ HEADER = '''\
 
 def generate() -> str:
     """The module's text (in a process whose string hashing is fixed)."""
-    import lark
-    from lark.tools.standalone import gen_standalone
-
     text = GRAMMAR.read_text(encoding="utf-8")
     # The basic lexer (not lark's default contextual one) keeps keywords reserved everywhere:
     # the contextual lexer would read ``forall`` as a name wherever a keyword cannot stand.

@@ -19,11 +19,12 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from mtdra.cli import main
 from mtdra.errors import InputError
 from mtdra.inputs import example_path
 from mtdra.output import check_folder, write_text
 
-# The paper's Fig. 3 defender sequences (shared paper-notes).
+# The paper's Fig. 3 defender sequences (Section IV).
 FIG3_DEFENDERS = {
     "a": ("P41", "P31", "P21", "P22", "P32", "P33", "P34", "P44", "P45", "P46", "P47"),
     "b": ("P41", "P31", "P21", "P22", "P23", "P24", "P25", "P35", "P36", "P46", "P47"),
@@ -41,8 +42,6 @@ def register(subparsers: Any) -> None:
 
 def _call(argv: list[str], log: Path) -> int:
     """Run one ``mtdra`` subcommand, saving what it prints to ``log``."""
-    from mtdra.cli import main
-
     buffer = io.StringIO()
     with contextlib.redirect_stdout(buffer), contextlib.redirect_stderr(buffer):
         code = main(argv)

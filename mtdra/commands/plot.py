@@ -12,6 +12,8 @@ from pathlib import Path
 from typing import Any
 
 from mtdra.errors import InputError
+from mtdra.hybrid.run import load_run, scenario_from_dict
+from mtdra.output import check_folder
 from mtdra.readers import parse_json
 
 
@@ -28,8 +30,7 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from mtdra.hybrid.run import load_run, scenario_from_dict
-    from mtdra.output import check_folder
+    # Here only: drawing loads matplotlib, which registering the command must not.
     from mtdra.plot import render
 
     saved = load_run(args.run_dir)

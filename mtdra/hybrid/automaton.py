@@ -1,4 +1,4 @@
-"""The hybrid automaton of each vehicle and the synchronized schedule (hybrid-controller.md).
+"""The hybrid automaton of each vehicle and the synchronized schedule.
 
 Each vehicle's discrete state is (step k, mode, cell); the current cell always comes from this
 state, never from the position. Step k lasts one period ``τ = Tx + Td`` starting at ``kτ``:
@@ -230,6 +230,7 @@ def _exit_closed(step: int, cell: Cell, rect: Rect, facet: Facet, p: Point, t0: 
 def _exit_numeric(step: int, cell: Cell, rect: Rect, facet: Facet, p: Point, t0: float,
                   vm: float, grid: Grid, options: ControllerOptions,
                   schedule: Schedule) -> Segment:
+    # Here only: scipy is slow to import, and only the target field is integrated numerically.
     from scipy.integrate import solve_ivp  # type: ignore[import-untyped]
 
     field = _field(options.field, rect, facet, grid, vm, options.theta)

@@ -23,7 +23,8 @@ from mtdra.errors import InputError
 from mtdra.hybrid.automaton import HybridRun, Samples
 from mtdra.hybrid.closed_loop import DiscreteRun
 from mtdra.readers import parse_json
-from mtdra.scenario.model import Cell, Scenario, cell_label
+from mtdra.scenario.model import Capture, Cell, Rules, Scenario, cell_label
+from mtdra.spec.gr1spec import Semantics
 
 FORMAT = "mtdra-run"
 VERSION = 1
@@ -141,8 +142,6 @@ def load_run(directory: str | Path) -> SavedRun:
 
 def scenario_from_dict(data: Mapping[str, Any]) -> Scenario:
     """The scenario recorded in ``run.json`` (enough for decoding and figures)."""
-    from mtdra.scenario.model import Capture, Rules
-    from mtdra.spec.gr1spec import Semantics
 
     def cell(c: Sequence[int]) -> Cell:
         return (int(c[0]), int(c[1]))

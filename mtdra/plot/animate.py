@@ -5,6 +5,8 @@ from __future__ import annotations
 import bisect
 from pathlib import Path
 
+from matplotlib.animation import PillowWriter
+
 from mtdra.hybrid.run import SavedRun
 from mtdra.plot.common import ATTACKER, DEFENDER, draw_grid, new_figure
 
@@ -12,8 +14,6 @@ from mtdra.plot.common import ATTACKER, DEFENDER, draw_grid, new_figure
 def animation(run: SavedRun, path: Path, frames_per_step: int = 6, dpi: int = 50) -> Path:
     """Write ``path`` (GIF via matplotlib's PillowWriter); frames at evenly spaced times, each
     showing the sample at or just before that time."""
-    from matplotlib.animation import PillowWriter
-
     scenario = run.data["scenario"]
     period = float(run.data["schedule"]["period"])
     times = list(run.columns["t"])

@@ -12,6 +12,9 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
 from mtdra.hybrid.decode import Decoder
 from mtdra.plot.common import DEFENDER, save_png
 from mtdra.scenario.model import Scenario, cell_label
@@ -56,9 +59,8 @@ def strategy_dot(strategy: Mapping[str, Any], scenario: Scenario) -> str:
 def figure2(strategy: Mapping[str, Any], scenario: Scenario, path: Path,
             radius: int = 2) -> Path:
     """The states within ``radius`` transitions of the initial state, layered by distance."""
+    # Here only: networkx is slow to import, and a run drawn without a strategy has no Fig. 2.
     import networkx as nx  # type: ignore[import-untyped]
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
 
     labels = _Labels(strategy, scenario)
     outgoing: dict[int, list[tuple[int, str]]] = {}

@@ -7,7 +7,7 @@ The game is described in ``docs/scenarios.md``. Two encodings write the same gam
 * ``onehot``: the paper's propositions ``a[i][j]``, ``d[i][j]``, cumulative target flags ``t[s]``
   (target s is the current one or an earlier one) and ``Accomplished``.
 
-The defects of the printed formulas (shared paper-notes) are handled in both:
+The defects of the printed formulas (``LITERAL_DEFECTS`` lists them) are handled in both:
 
 1. frame conditions: the phase (the flags) changes only when the attacker stands, uncaught, on
    the current target;
@@ -26,6 +26,8 @@ crossing one edge in opposite directions is then a capture on the state it leads
 """
 
 from __future__ import annotations
+
+import itertools
 
 from mtdra.errors import InputError
 from mtdra.scenario.model import Capture, Cell, Scenario, cell_label
@@ -184,8 +186,7 @@ def _optimal_rules(enc: _Int | _OneHot, scenario: Scenario) -> list[str]:
     the same attacker cell and the same set of moves are written as one rule."""
     if not scenario.optimal.enabled:
         return []
-    import itertools
-
+    # Here only: the matrix game needs numpy, which a spec without optimal rules does not.
     from mtdra.scenario.matrix import game_key, optimal_moves
 
     optimal = optimal_moves(scenario)
@@ -214,7 +215,7 @@ def _optimal_rules(enc: _Int | _OneHot, scenario: Scenario) -> list[str]:
 def _positions(enc: _Int | _OneHot, positions: list[tuple[Cell, ...]]) -> str:
     """The disjunction "the defenders stand on one of ``positions``". With one defender in the
     integer encoding, cells of one row are written as column ranges, which keeps phi_a_opt
-    several times shorter."""
+    short."""
     if isinstance(enc, _Int) and len(enc.defenders) == 1:
         (d,) = enc.defenders
         by_row: dict[int, list[int]] = {}

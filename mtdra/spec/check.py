@@ -16,13 +16,14 @@ assume/guarantee is split at its top-level ``&`` and each conjunct classified:
   p's true now, starting at p_{stage+1})``; liveness ``G F stage = n``. The counter only reads
   current values, so the rewrite is valid under Moore semantics too.
 
-Ownership rules follow Slugs (see shared gr1-semantics): an init assumption reads environment
-variables only; a safety assumption may read everything now but only environment variables
-next; guarantees and liveness assumptions may read anything.
+Ownership rules follow Slugs: an init assumption reads environment variables only; a safety
+assumption may read everything now but only environment variables next; guarantees and liveness
+assumptions may read anything.
 """
 
 from __future__ import annotations
 
+import difflib
 from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import assert_never
@@ -222,8 +223,6 @@ class _Checker:
                 top = f"'{name}' is a variable, not a constant"
                 inner = f"it reads variable '{name}'"
             else:
-                import difflib  # only for this error message
-
                 known = sorted({*self.all_defines, *self.all_variables})
                 close = difflib.get_close_matches(name, known, n=1)
                 top = f"undeclared name '{name}'"

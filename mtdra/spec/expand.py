@@ -9,6 +9,7 @@ point at the user's text.
 from __future__ import annotations
 
 import bisect
+import difflib
 import itertools
 import operator
 from collections.abc import Callable, Mapping
@@ -19,7 +20,6 @@ from mtdra.errors import Span, SpecError
 from mtdra.spec import ast, limits
 
 if TYPE_CHECKING:
-    # Imported where quantifiers are expanded: a spec without them never makes its classes.
     from mtdra.spec.guards import Grid, Segments
 
 
@@ -117,12 +117,12 @@ class Expander:
 
     # -- compile-time integers (indices, ranges, guards) --------------------------------------
     #
-    # A quantifier's guard and an array's indices are evaluated once per binding: the paper's
-    # one-hot spec evaluates 9,216 guards. Each expression is therefore turned once into a
-    # Python function of the binding (``_compiled``), which is what ``const_int`` and
-    # ``const_bool`` call. Where that function fails (a name without a value) or where the
-    # expression is not one it handles, the evaluation is done again by the tree walk
-    # (``_eval_int``, ``_eval_bool``), which gives the same value or the error message.
+    # A quantifier's guard and an array's indices are evaluated once per binding, for the
+    # paper's one-hot rules once for every pair of cells. Each expression is therefore turned
+    # once into a Python function of the binding (``_int_fn``, ``_bool_fn``), which is what
+    # ``const_int`` and ``const_bool`` call. Where that function fails (a name without a value)
+    # or where the expression is not one it handles, the evaluation is done again by the tree
+    # walk (``_eval_int``, ``_eval_bool``), which gives the same value or the error message.
 
     def const_int(self, expr: ast.Expr, env: Mapping[str, int]) -> int:
         return cast(int, self._const(expr, env, self._int_fns, self._int_fn, self._eval_int))
@@ -368,6 +368,8 @@ class Expander:
         """The terms of ``q`` joined with ``op`` where its ranges are closed and its guard is
         absent or solved (``mtdra.spec.guards``); None if there are no terms; False where the
         quantifier must be tried binding by binding."""
+        # Imported where quantifiers are expanded: making its classes would lengthen the start
+        # of every run, and a spec without quantifiers does not need them.
         from mtdra.spec.guards import Segments, solve_guard
 
         grid = self.grid(q.binders, env)
@@ -391,7 +393,7 @@ class Expander:
         """The bindings of ``binders`` as a grid, if every range is closed (literals and outer
         indices, see ``closed_int``) and the names are distinct; else None. Raises the error
         ``bindings`` raises for a binder that hides a declared name, at the same point."""
-        from mtdra.spec.guards import Grid, closed_int
+        from mtdra.spec.guards import Grid, closed_int  # see solved_quantifier
 
         names = tuple(b.name for b in binders)
         if len(set(names)) != len(names):
@@ -456,9 +458,10 @@ class Expander:
         and shared after that.
 
         The paper's singularity rule ``exists i, j: a[i][j]' & (forall k, l if (k, l) !=
-        (i, j): !a[k][l]')`` expands ``!a[k][l]'`` for every (i, j) and (k, l): 2,256 times
-        over 48 values of (k, l). Shared, each later pass over the formulas (the checks, the
-        compilation to BDDs, the rewrite of exclusive groups) sees each copy once."""
+        (i, j): !a[k][l]')`` expands ``!a[k][l]'`` for every (i, j) and every other (k, l):
+        n (n - 1) times over n values of (k, l), for n cells. Shared, each later pass over the
+        formulas (the checks, the compilation to BDDs, the rewrite of exclusive groups) sees each
+        copy once."""
         key = (id(body), tuple(map(binding.get, self._names_of(body))))
         expanded = self._bodies.get(key)
         if expanded is None:
@@ -496,8 +499,6 @@ class Expander:
                             binder.span)
 
     def undeclared(self, name: str, span: Span | None, env: Mapping[str, int]) -> SpecError:
-        import difflib  # only for this error message; not loaded by a run without errors
-
         known = itertools.chain(self.scalars, self.arrays, self.defines, env)
         close = difflib.get_close_matches(name, sorted(set(known) - {""}), n=1)
         message = f"undeclared name '{name}'"
