@@ -142,7 +142,7 @@ def _write(target: str, chunks: Iterable[bytes]) -> None:
 def _hidden_file(target: str) -> tuple[int, str]:
     """A new file ``.NAME.XXXXXXXX`` beside ``target``, opened for writing (mode 0o644 less the
     umask, as the target would get). The name is random and the file made exclusively, as
-    ``tempfile.mkstemp`` does; that module is not imported for it (it costs every run 8 ms)."""
+    ``tempfile.mkstemp`` does; that module is not imported for it, to keep start-up short."""
     folder, name = os.path.split(target)
     for _ in range(100):
         hidden = os.path.join(folder, f".{name}.{os.urandom(6).hex()}")
