@@ -31,10 +31,10 @@ import contextlib
 import os
 import signal
 import sys
+import threading
 import time
 from collections.abc import Callable, Iterator
 from types import FrameType
-from typing import Any
 
 from mtdra.errors import InputError
 
@@ -48,8 +48,8 @@ IMPORT_ROOM = 256 * 2**20
 _bdd_memory: int | None = None
 _active = False
 """Whether the body of a :func:`limits` block is running."""
-_watchdog_stop: Any = None
-"""The event that tells the watchdog of the time limit to stand down (a ``threading.Event``)."""
+_watchdog_stop: threading.Event | None = None
+"""The event that tells the watchdog of the time limit to stand down."""
 _pending: set[str] = set()
 """Temporary files being written (``mtdra.output``), removed by the watchdog before it ends
 the process."""
@@ -115,8 +115,7 @@ def clear_limits() -> None:
     _bdd_memory = None
     if _watchdog_stop is not None:
         _watchdog_stop.set()
-    threading = sys.modules.get("threading")  # imported by the time limit, if there is one
-    if threading is None or threading.current_thread() is threading.main_thread():
+    if threading.current_thread() is threading.main_thread():
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, signal.SIG_DFL)
 
@@ -180,8 +179,6 @@ def _start_timer(seconds: float) -> None:
     def expire(signum: int, frame: FrameType | None) -> None:
         raise ResourceExhausted(message)
 
-    import threading  # only with a time limit: it costs every start 2.5 ms
-
     signal.signal(signal.SIGALRM, expire)
     signal.setitimer(signal.ITIMER_REAL, seconds)
     global _watchdog_stop
@@ -191,7 +188,7 @@ def _start_timer(seconds: float) -> None:
     watchdog.start()
 
 
-def _watch(after: float, message: str, stop: Any) -> None:
+def _watch(after: float, message: str, stop: threading.Event) -> None:
     if stop.wait(after):  # the limits were cleared: the run ended in time
         return
     for path in list(_pending):
