@@ -42,7 +42,7 @@ imports: $(TEST_STAMP)
 	$(BIN)/python tools/lint_imports.py
 
 unit: $(TEST_STAMP)
-	$(BIN)/pytest -q
+	HYPOTHESIS_PROFILE=ci $(BIN)/pytest -q
 
 test: lint typecheck imports unit
 

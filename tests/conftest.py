@@ -19,7 +19,9 @@ Hypothesis runs under one of two profiles, chosen by ``$HYPOTHESIS_PROFILE``:
 A test that needs another count than the profile's asks for it with ``profiles.examples(N)``,
 N being its count under ``ci``, so that it still scales with the profile.
 
-Tests that take more than a few seconds are marked ``slow``. For a fast run while working::
+Tests that take more than about five seconds even under ``dev`` (whole runs of the demo, the
+paper's example solved several ways, the wheel's build) are marked ``slow``; the random tests
+are left to the profile. For a fast run while working::
 
     pytest -m "not slow"            # dev profile, slow tests left out
     HYPOTHESIS_PROFILE=ci pytest    # everything, full counts, as make test

@@ -445,6 +445,7 @@ def test_progress_lines_report_the_fixpoint_and_the_file_being_written(tmp_path:
     assert quiet.stderr == ""  # not a terminal: no progress unless asked
 
 
+@pytest.mark.slow
 def test_a_run_that_ends_in_time_stands_the_watchdog_down(specs: Path) -> None:
     """In a process that goes on after the command (a script, the tests), the time limit's
     watchdog must not end it later."""

@@ -53,6 +53,7 @@ def _run(installed: Path, cwd: Path, *argv: str) -> subprocess.CompletedProcess[
                           capture_output=True, text=True, check=False)
 
 
+@pytest.mark.slow
 def test_the_wheel_installs_one_top_level_package_with_its_data(wheel: Path) -> None:
     names = zipfile.ZipFile(wheel).namelist()
     tops = {n.split("/")[0] for n in names if not n.split("/")[0].endswith(".dist-info")}
@@ -66,6 +67,7 @@ def test_the_wheel_installs_one_top_level_package_with_its_data(wheel: Path) -> 
     assert any(re.fullmatch(r"mtdra-[^/]+\.dist-info/licenses/LICENSE", n) for n in names)
 
 
+@pytest.mark.slow
 def test_the_wheel_metadata_names_the_version_licence_and_programs(wheel: Path) -> None:
     archive = zipfile.ZipFile(wheel)
     info = next(n for n in archive.namelist() if n.endswith(".dist-info/METADATA"))
@@ -77,6 +79,7 @@ def test_the_wheel_metadata_names_the_version_licence_and_programs(wheel: Path) 
     assert "mtdra-verify = mtdra.verify.cli:console" in points
 
 
+@pytest.mark.slow
 def test_the_installed_package_runs_from_another_folder(installed: Path, tmp_path: Path) -> None:
     done = _run(installed, tmp_path, "-m", "mtdra", "--version")
     assert (done.returncode, done.stdout) == (0, f"mtdra {mtdra.__version__}\n")
@@ -99,6 +102,7 @@ def test_the_installed_package_runs_from_another_folder(installed: Path, tmp_pat
     assert (done.returncode, done.stdout.split(":")[0]) == (0, "verified")
 
 
+@pytest.mark.slow
 def test_the_readme_api_example_runs_on_the_installed_package(installed: Path,
                                                               tmp_path: Path) -> None:
     readme = (ROOT / "README.md").read_text(encoding="utf-8")

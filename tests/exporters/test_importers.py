@@ -62,7 +62,8 @@ def test_round_trip_keeps_the_verdict_and_the_bdds(fmt: str, spec: GR1Spec) -> N
 
 
 @pytest.mark.parametrize("fmt", FORMATS)
-@pytest.mark.parametrize("example", ["paper_example1.yaml", "paper_example1.gr1",
+@pytest.mark.parametrize("example", ["paper_example1.yaml",
+                                     pytest.param("paper_example1.gr1", marks=pytest.mark.slow),
                                      "defender_may_stay.yaml"])
 def test_examples_round_trip(fmt: str, example: str) -> None:
     spec = load_spec_or_scenario(ROOT / "examples" / example)

@@ -206,6 +206,7 @@ def _verified(strategy: ExplicitStrategy | None, spec: GR1Spec, scenario: Scenar
     return strategy.to_json()
 
 
+@pytest.mark.slow
 def test_paper_example_strategy_is_the_plain_one(paper: tuple[Scenario, GR1Spec]) -> None:
     scenario, spec = paper
     text = _verified(with_groups(spec), spec, scenario)
@@ -214,6 +215,7 @@ def test_paper_example_strategy_is_the_plain_one(paper: tuple[Scenario, GR1Spec]
     assert text == plain.to_json()
 
 
+@pytest.mark.slow
 def test_paper_example_moore_agrees(paper: tuple[Scenario, GR1Spec]) -> None:
     scenario, spec = paper
     _verified(with_groups(spec, Semantics.MOORE), spec, scenario)
@@ -357,6 +359,7 @@ def test_counterstrategy_of_a_staying_defender(semantics: Semantics) -> None:
     assert expanded.play_table() == plain.play_table()
 
 
+@pytest.mark.slow
 def test_synth_solves_groups_as_integers_and_writes_the_same_files(tmp_path: Path) -> None:
     """`mtdra synth` uses the groups unless --no-exclusive; the files are the same bytes."""
     import io
@@ -381,6 +384,7 @@ def test_synth_solves_groups_as_integers_and_writes_the_same_files(tmp_path: Pat
         assert written[0] == written[1]
 
 
+@pytest.mark.slow
 def test_synth_writes_a_one_hot_symbolic_strategy_in_the_booleans(tmp_path: Path) -> None:
     """`mtdra synth --symbolic` solves the groups as integers too; the files name the spec's
     own variables, pass the verifier and are the same bytes on a second run."""

@@ -67,6 +67,7 @@ def _simulate(out: Path, *extra: str) -> int:
                  "-o", str(out), *extra])
 
 
+@pytest.mark.slow
 def test_cli_end_to_end_is_byte_identical(tmp_path: Path,
                                          capsys: pytest.CaptureFixture[str]) -> None:
     first, second = tmp_path / "one", tmp_path / "two"

@@ -339,6 +339,7 @@ def test_game_cli_bad_input_exits_2(args: list[str], message: str) -> None:
 
 # --- mtdra reproduce
 
+@pytest.mark.slow
 def test_reproduce_is_byte_identical(tmp_path: Path) -> None:
     # One run of the command against this process's render(): with the committed file (written
     # by an earlier run, see the next test) that is three runs giving the same bytes.

@@ -178,6 +178,7 @@ def test_reference_equals_generate_and_solve(scenario: Scenario) -> None:
     _compare_int(scenario)
 
 
+@pytest.mark.slow
 @settings(max_examples=examples(60), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(scenario=scenarios(captures=(Capture.SWAP,)))
 def test_reference_equals_generate_and_solve_under_swap(scenario: Scenario) -> None:

@@ -235,6 +235,7 @@ def test_forgetting_a_visited_target_breaks_the_memory(
     assert cex is not None and cex.kind is ViolationKind.SAFETY and cex.part, cex
 
 
+@pytest.mark.slow
 @MUTANTS
 @given(case=won_scenarios(mealy=True, both_may_stay=True), data=st.data())
 def test_waiting_forever_never_reaches_the_last_target(

@@ -138,6 +138,7 @@ def test_symbolic_and_explicit_modes_agree(data: st.DataObject, starve: bool) ->
     event("verified" if verdict.counterexample is None else verdict.counterexample.kind.value)
 
 
+@pytest.mark.slow
 def test_the_paper_example_in_one_hot_propositions_is_verified() -> None:
     text = generate_onehot(load_scenario(ROOT / "examples" / "paper_example1.yaml"))
     spec = parse_spec(text)
