@@ -13,6 +13,7 @@ import argparse
 import dataclasses
 import functools
 import itertools
+import json
 import math
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -21,8 +22,10 @@ from typing import Any
 import numpy as np
 
 from mtdra.errors import InputError
+from mtdra.gr1.pipeline import Products, synthesize
 from mtdra.inputs import example_path
 from mtdra.output import write_text
+from mtdra.scenario.generate import generate_literal
 from mtdra.scenario.matrix import (
     FloatArray,
     cell_centre,
@@ -41,7 +44,10 @@ from mtdra.scenario.study import (
     play_strategy,
     strategy_data,
 )
+from mtdra.spec import parse_spec
 from mtdra.spec.gr1spec import Semantics
+from mtdra.verify.objective import check_objective
+from mtdra.verify.strategy_check import check_strategy
 
 DEFAULT_OUTPUT = Path("docs") / "reproduction.md"
 EXAMPLE1 = example_path("paper_example1.yaml")
@@ -435,14 +441,6 @@ def section_options() -> str:
 
 def section_literal() -> str:
     """What the independent verifier says of a strategy for the formulas as printed."""
-    import json
-
-    from mtdra.gr1.pipeline import Products, synthesize
-    from mtdra.scenario.generate import generate_literal
-    from mtdra.spec import parse_spec
-    from mtdra.verify.objective import check_objective
-    from mtdra.verify.strategy_check import check_strategy
-
     scenario = example1()
     text = generate_literal(scenario)
     spec = parse_spec(text, "<literal>")
