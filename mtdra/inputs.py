@@ -56,7 +56,7 @@ class Input:
 def read_input(path: str | Path) -> Input:
     """The spec of a spec file or of a scenario, each file read once."""
     if is_scenario(path):
-        from mtdra.scenario.model import load_scenario
+        from mtdra.scenario.model import load_scenario  # as in spec_text
 
         return scenario_input(load_scenario(path), path)
     return Input(parse_spec(read_source(path), str(path)), Semantics.MEALY)
@@ -64,7 +64,7 @@ def read_input(path: str | Path) -> Input:
 
 def scenario_input(scenario: Scenario, path: str | Path) -> Input:
     """The spec generated from ``scenario`` (read from ``path``) in the integer encoding."""
-    from mtdra.scenario.generate import generate_int
+    from mtdra.scenario.generate import generate_int  # as in spec_text
 
     return Input(parse_spec(generate_int(scenario), f"<generated from {path}>"),
                  scenario.semantics)
