@@ -32,6 +32,8 @@ demo: $(DEMO_STAMP)
 
 lint: $(TEST_STAMP)
 	$(BIN)/ruff check mtdra verify exporters tests grammar examples bench tools
+	$(BIN)/vulture mtdra verify exporters bench tools/vulture_whitelist.py --min-confidence 60 \
+	  --exclude lalr_parser.py
 
 typecheck: $(TEST_STAMP)
 	$(BIN)/python tools/typecheck.py

@@ -194,8 +194,8 @@ def _standing_notes(tools: list[Tool], repeat: int, phases: Sequence[str]) -> li
     ]
     if "omega" in names:
         notes.append("omega reads the spec translated beforehand (`bench/omega_peer.py`, as "
-                     "`tests/test_omega.py`), so its time leaves out mtdra's parser; its "
-                     "synthesis is `make_streett_transducer`, a strategy as one BDD that does "
+                     "`tests/exporters/test_omega.py`), so its time leaves out mtdra's parser; "
+                     "its synthesis is `make_streett_transducer`, a strategy as one BDD that does "
                      "not list states, so it does less than the other two.")
     if "slugs" in names:
         notes.append("Slugs reads `mtdra export --format slugsin`; it solves Mealy games "

@@ -55,9 +55,6 @@ _.as_levels
 _.nvars
 _.care_vars
 _.dvars
-_.filetype
-_.pick_iter
-_.dump
 
 # Module attribute hooks, called by Python (PEP 562).
 _.__getattr__

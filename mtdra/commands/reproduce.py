@@ -98,8 +98,8 @@ def render() -> str:
     """The whole document (computed once per process)."""
     head = ("# Reproduction of the paper's numbers\n\n"
             "Written by `mtdra reproduce` from computed results; do not edit by hand "
-            "(`tests/test_matrix.py` compares this file with a fresh run). The paper's printed "
-            "values are quoted from `mtdra/commands/reproduce.py`, where each is a named "
+            "(`tests/scenario/test_matrix.py` compares this file with a fresh run). The paper's "
+            "printed values are quoted from `mtdra/commands/reproduce.py`, where each is a named "
             "constant citing its passage.\n")
     return "\n".join([head, *(section() for section in SECTIONS)])
 
