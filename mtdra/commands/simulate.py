@@ -66,7 +66,8 @@ def register(subparsers: Any) -> None:
                         help="stop after N discrete steps (default 100)")
     parser.add_argument("-o", "--output", default="out/simulate", metavar="DIR",
                         help="output folder (default out/simulate)")
-    parser.add_argument("--field", choices=["funnel", "constant", "target"], default="funnel",
+    parser.add_argument("--field", choices=[k.value for k in FieldKind],
+                        default=FieldKind.FUNNEL.value,
                         help="EXIT vertex field (default funnel)")
     parser.add_argument("--theta", type=float, default=45.0, metavar="DEG",
                         help="funnel angle in degrees (default 45)")
