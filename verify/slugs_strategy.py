@@ -10,6 +10,8 @@ Slugs' file (``extensionExtractExplicitStrategy.hpp``) looks like::
 ``variables`` names the bits of the spec's variables (inputs, then outputs) as our slugsin
 export and Slugs' ``compiler.py`` name them: a Boolean is one bit, an integer ``x : lo..hi`` is
 stored in the bits of ``x - lo``, least significant first, named ``x@0.lo.hi``, ``x@1``, ...
+(ceil(log2(hi - lo + 1)) of them, so a one-value range has none in a strategy for a spec that
+Slugs' compiler wrote; our slugsin export gives it one, ``x@0.lo.lo``, which may be listed or not)
 ``state`` gives each bit's value in that order, ``rank`` is the goal the node works towards and
 ``trans`` lists the successor nodes, one per environment move. Slugs does not mark its initial
 nodes: it numbers them first, one for each winning joint valuation that satisfies both init
@@ -29,7 +31,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from mtdra.errors import InputError
-from mtdra.formats.slugs_names import bit_names, to_slugs
+from mtdra.formats.slugs_names import bit_names, slugs_bit_count, to_slugs
 from mtdra.formats.strategy_file import json_array, json_object, show_json, variable_record
 from mtdra.formats.values import Value
 from mtdra.spec.ast import Side
@@ -123,10 +125,14 @@ def from_slugs(
 def _layout(names: Sequence[object], spec: GR1Spec) -> list[tuple[Variable, int]]:
     """For each position of Slugs' bit list: the spec variable and the bit's weight index."""
     expected: dict[str, tuple[Variable, int]] = {}
+    optional: set[str] = set()
     for variable in spec.variables:
         bits = [to_slugs(variable.name)] if variable.is_bool else bit_names(variable)
         for k, bit in enumerate(bits):
             expected[bit] = (variable, k)
+        if not variable.is_bool:
+            # Slugs gives a one-value range no bit; our export gives it one: either will do.
+            optional.update(bits[slugs_bit_count(variable.lo, variable.hi):])
     layout: list[tuple[Variable, int]] = []
     for k, name in enumerate(names):
         if not isinstance(name, str):
@@ -136,7 +142,8 @@ def _layout(names: Sequence[object], spec: GR1Spec) -> list[tuple[Variable, int]
         if expected[name] in layout:
             raise InputError(f"variables[{k}]: bit {name!r} is listed twice")
         layout.append(expected[name])
-    missing = [bit for bit, where in expected.items() if where not in layout]
+    missing = [bit for bit, where in expected.items()
+               if where not in layout and bit not in optional]
     if missing:
         raise InputError(f"variables: missing the spec's bit {missing[0]!r}"
                          + (f" and {len(missing) - 1} more" if len(missing) > 1 else ""))

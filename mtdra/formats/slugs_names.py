@@ -8,7 +8,8 @@ trailing dot (``W`` is written ``W.``).
 
 An integer ``x : lo..hi`` is stored, as by Slugs' ``compiler.py``, in the bits of ``x - lo``,
 least significant first, named ``x@0.lo.hi``, ``x@1``, ... (see Slugs' doc/input_formats.md).
-Slugs gives a one-value domain no bit at all; we give it one bit, forbidden to be set.
+Slugs gives a one-value domain no bit at all (:func:`slugs_bit_count`); our export gives it one
+bit, forbidden to be set, and the readers of Slugs' files take it with or without that bit.
 """
 
 from __future__ import annotations
@@ -62,6 +63,12 @@ def bit_names(variable: Variable) -> list[str]:
     base = to_slugs(variable.name)
     return [f"{base}@0.{variable.lo}.{variable.hi}" if k == 0 else f"{base}@{k}"
             for k in range(variable.bits)]
+
+
+def slugs_bit_count(lo: int, hi: int) -> int:
+    """The bits Slugs' ``compiler.py`` gives an integer ``lo...hi``: ceil(log2(hi - lo + 1)),
+    so 0 for one value and 1 for two (``variable.bits`` is at least 1)."""
+    return (hi - lo).bit_length()
 
 
 def parse_bit(identifier: str) -> tuple[str, int, tuple[int, int] | None] | None:

@@ -173,6 +173,51 @@ def _node_like(raw: dict[str, Any], spec: GR1Spec, values: dict[str, Any], **cha
     return number
 
 
+# --- Slugs' bits of one- and two-value ranges ----------------------------------------------
+
+ONE_VALUE_TEXT = """spec glitchy
+env glitches : 0..0
+env req : bool
+sys pair : 3..4
+sys grant : bool
+guarantee G (grant' <-> req')
+guarantee G F (pair = 4)
+guarantee G F (pair = 3)
+"""
+
+
+def _one_value_strategy() -> tuple[GR1Spec, dict[str, Any]]:
+    spec = parse_spec(ONE_VALUE_TEXT, "glitchy.gr1")
+    strategy = synthesize(spec, SolverOptions(semantics=Semantics.MEALY),
+                          Products(strategy=True)).explicit()
+    assert strategy is not None
+    return spec, to_slugs_format(json.loads(strategy.to_json()), spec)
+
+
+def test_a_one_value_range_has_no_bit_in_slugs_strategies() -> None:
+    """Slugs' compiler gives ``glitches: 0...0`` ceil(log2(1)) = 0 bits, and a two-value range
+    one bit, ``pair@0.3.4``; its strategy is read with that layout."""
+    spec, raw = _one_value_strategy()
+    assert raw["variables"] == ["glitches@0.0.0", "req", "pair@0.3.4", "grant"]
+    del raw["variables"][0]
+    for node in raw["nodes"].values():
+        del node["state"][0]
+    data = from_slugs(raw, spec, ONE_VALUE_TEXT, None)
+    assert {s["values"]["glitches"] for s in data["states"]} == {0}
+    assert {s["values"]["pair"] for s in data["states"]} == {3, 4}
+    result = check_strategy(data, spec)
+    assert result.ok, result.report()
+
+
+def test_our_bit_of_a_one_value_range_is_still_read() -> None:
+    """Our slugsin export gives a one-value range one bit, never set; Slugs keeps it."""
+    spec, raw = _one_value_strategy()
+    assert check_strategy(from_slugs(raw, spec, ONE_VALUE_TEXT, None), spec).ok
+    raw["nodes"]["0"]["state"][0] = 1
+    with pytest.raises(InputError, match=r"glitches = 1 outside 0\.\.0"):
+        from_slugs(raw, spec, ONE_VALUE_TEXT, None)
+
+
 # --- bad input --------------------------------------------------------------------------
 
 
