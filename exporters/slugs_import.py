@@ -6,12 +6,23 @@ operators ``! ~ X next ()`` bind tightest); ``slugsin`` as in ``doc/input_format
 notation, memory buffers ``$ n`` and ``? i``). Sections are read as Slugs reads them: one part
 per line; ``*_TRANS`` lines become ``G φ``, ``*_LIVENESS`` lines ``G F φ``.
 
+A structuredslugs line already in slugsin's prefix form is read as prefix, by the rule of Slugs'
+``compiler.py``, which passes such a line through untranslated: the line holds a ``$`` token, or
+its space-separated tokens, read right to left as a stack machine (``! 0 1``, the declared
+Booleans and the bits of the integers, primed or not, ``| & ^`` taking two), leave exactly one
+formula. A line that starts with ``| & ^ ?`` (no infix formula does) is read as prefix too, so
+that its error is told in prefix terms. An integer ``x:lo...hi`` has, as in Slugs, the bits
+``x@0.lo.hi``, ``x@1``, ... of ``x - lo``: ceil(log2(hi - lo + 1)) of them, none for one value.
+
 In ``slugsin``, bits named ``x@0.lo.hi``, ``x@1``, ... are read back as one integer ``x`` with
 domain ``lo..hi``, and a bit is written as a condition on ``x`` (a ``define``); each memory buffer
 slot becomes a ``define``. Names go through :func:`mtdra.formats.slugs_names.from_slugs`.
 
 Every problem is a ``SlugsImportError`` (a ``SpecError``) at ``file:line:col``. The result is
 DSL text that our checker accepts (it is checked before it is returned).
+
+:func:`detect_format` tells the two formats apart by their content (``mtdra import`` reads a
+``.txt`` so); see there for the rule.
 """
 
 from __future__ import annotations
@@ -23,7 +34,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from mtdra.errors import Span, SpecError
-from mtdra.formats.slugs_names import from_slugs, parse_bit
+from mtdra.formats.slugs_names import from_slugs, parse_bit, slugs_bit_count
 from mtdra.spec import ast, parse_spec, print_expr
 
 SECTIONS = ("INPUT", "OUTPUT", "ENV_INIT", "SYS_INIT", "ENV_TRANS", "SYS_TRANS",
@@ -419,12 +430,106 @@ def _read_structuredslugs(text: str, filename: str) -> str:
                 raise reader.error(f"empty domain {lo}...{hi}", line.number, line.col,
                                    len(line.text))
             reader.declare(found.group(1), _Var(name, owner, lo, hi, is_bool=False), line)
+    bits = _structured_bits(reader)
+    booleans = {n for n, v in reader.vars.items() if v.is_bool} | set(bits)
+    bit_defines: dict[tuple[str, int], str] = {}
+    counter = [0]
     for section in SECTIONS[2:]:
         for line in reader.sections[section]:
-            parser = _Infix(reader, line)
+            parser: _Infix | _Prefix
+            if _is_prefix_line(line.text, booleans) or line.text.split()[0] in _PREFIX_ONLY:
+                parser = _Prefix(reader, line, bits, bit_defines, counter)
+            else:
+                parser = _Infix(reader, line)
             formula = parser.parse()
             reader.add_part(section, formula, line, parser.reads)
     return reader.finish(_spec_name(filename))
+
+
+_PREFIX_ONLY = frozenset({"|", "&", "^", "?", "$"})
+"""Tokens that start a prefix formula and no infix one."""
+
+
+def _structured_bits(reader: _Reader) -> dict[str, tuple[_Var, int]]:
+    """Slugs' bit names of the declared integers (by Slugs' ``compiler.py``: the bits of
+    ``x - lo``, ceil(log2(hi - lo + 1)) of them, so none for a one-value range)."""
+    bits: dict[str, tuple[_Var, int]] = {}
+    for slugs_name, var in reader.vars.items():
+        if var.is_bool:
+            continue
+        for k in range(slugs_bit_count(var.lo, var.hi)):
+            suffix = f"0.{var.lo}.{var.hi}" if k == 0 else str(k)
+            bits[f"{slugs_name}@{suffix}"] = (var, k)
+    return bits
+
+
+def _is_prefix_line(text: str, booleans: set[str]) -> bool:
+    """Whether Slugs' structuredslugs compiler takes ``text`` as already in prefix form: it has
+    a ``$`` token, or its tokens, read right to left, leave exactly one formula on a stack
+    (``booleans``: the Boolean variables and integer bits, each read also primed)."""
+    tokens = [t for t in text.split(" ") if t]
+    if "$" in tokens:
+        return True
+    depth = 0
+    for token in reversed(tokens):
+        if token in ("|", "&", "^"):
+            if depth < 2:
+                return False
+            depth -= 1
+        elif token == "!":
+            continue
+        elif token in ("0", "1") or token.removesuffix("'") in booleans:
+            depth += 1
+        else:
+            return False
+    return depth == 1
+
+
+def detect_format(text: str, filename: str = "<input>") -> str | None:
+    """``"slugsin"`` or ``"structuredslugs"`` as ``text``'s content tells, or None where both
+    readers read it alike. ``SlugsImportError`` if it has none of Slugs' sections.
+
+    The rule, first match wins:
+
+    1. no line (comments ``#`` aside) is one of the sections ``[INPUT]``, ``[OUTPUT]``,
+       ``[ENV_INIT]``, ... ``[SYS_LIVENESS]``: not a Slugs file (an error);
+    2. an ``[INPUT]`` or ``[OUTPUT]`` line holds ``:`` (a range ``name:lo...hi``):
+       structuredslugs (slugsin has bits, never ranges);
+    3. such a line holds ``@`` (an integer's bit, ``x@0.lo.hi``, ``x@1``): slugsin (Slugs'
+       structured compiler refuses ``@`` in names);
+    4. a formula line is not in prefix form (by Slugs' own test, see the module's doc) and does
+       not start with a token of prefix form only (``| & ^ ? $``): structuredslugs;
+    5. otherwise (every declaration a Boolean and every formula prefix, or a section that
+       neither reader knows, such as ``[OUTPUT_A]``): both readers give the same spec or the
+       same error, and the caller may follow the file's extension.
+    """
+    headers = {f"[{s}]" for s in SECTIONS}
+    lines = [line.split("#", 1)[0].strip() for line in text.splitlines()]
+    if not any(line in headers for line in lines):
+        raise SlugsImportError("not a Slugs file (neither slugsin nor structuredslugs): it has "
+                               f"none of the sections {', '.join(f'[{s}]' for s in SECTIONS)}",
+                               filename=filename)
+    current = ""
+    declared: list[str] = []
+    formulas: list[str] = []
+    for line in lines:
+        if line.startswith("[") and line.endswith("]") and " " not in line:
+            current = line[1:-1]
+            if current not in SECTIONS:
+                return None
+        elif line and current in ("INPUT", "OUTPUT"):
+            declared.append(line)
+        elif line and current in SECTIONS:
+            formulas.append(line)
+    if any(":" in line for line in declared):
+        return "structuredslugs"
+    if any("@" in line for line in declared):
+        return "slugsin"
+    booleans = set(declared)
+    for line in formulas:
+        if not _is_prefix_line(line, booleans) and line.split()[0] not in _PREFIX_ONLY:
+            return "structuredslugs"
+    return None
 
 
 # --- slugsin -----------------------------------------------------------------------------
@@ -523,7 +628,11 @@ class _Prefix:
             result: ast.Expr = ast.Name(self.bit_defines[key])
         else:
             var_or_none = self.reader.vars.get(base)
-            if var_or_none is None or not var_or_none.is_bool:
+            if var_or_none is not None and not var_or_none.is_bool:
+                raise self.fail(f"{base!r} is an integer: a prefix formula reads its bits "
+                                f"('{base}@0.{var_or_none.lo}.{var_or_none.hi}', '{base}@1', "
+                                "...), not the integer", at)
+            if var_or_none is None:
                 raise self.fail(f"undeclared variable {base!r}", at)
             self.reads.add((var_or_none.name, primed))
             result = ast.Name(var_or_none.name)

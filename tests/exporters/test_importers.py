@@ -12,7 +12,12 @@ from profiles import examples
 
 from mtdra.cli import main
 from mtdra.exporters import slugsin, structuredslugs
-from mtdra.exporters.slugs_import import SlugsImportError, read_slugsin, read_structuredslugs
+from mtdra.exporters.slugs_import import (
+    SlugsImportError,
+    detect_format,
+    read_slugsin,
+    read_structuredslugs,
+)
 from mtdra.gr1 import SolverOptions, solve
 from mtdra.inputs import load_spec_or_scenario
 from mtdra.spec import parse_spec
@@ -121,3 +126,117 @@ def test_cli_import(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     bad.write_text("[INPUT]\na\n[SYS_TRANS]\n& a\n")
     assert main(["import", str(bad)]) == 2
     assert "bad.slugsin:4:4: error:" in capsys.readouterr().err
+
+
+# --- structuredslugs lines in prefix form, as Slugs' compiler passes them through ---------
+
+PREFIX_DECLARATIONS = "[INPUT]\nup\ndown\nn:0...3\n[OUTPUT]\ng\nz:5...5\n"
+
+
+def test_structuredslugs_reads_lines_already_in_prefix_form() -> None:
+    prefix = read_structuredslugs(
+        PREFIX_DECLARATIONS + "[ENV_INIT]\n1\n[ENV_TRANS]\n| ! up' ! down'\n"
+        "[SYS_TRANS]\n& g ! up\n^ g' up\n$ 2 up' & ? 0 down'\n| n@1' ! n@0.0.3'\n"
+        "[SYS_LIVENESS]\n0\n", "p.structuredslugs")
+    infix = read_structuredslugs(
+        PREFIX_DECLARATIONS + "[ENV_INIT]\nTRUE\n[ENV_TRANS]\n!up' | !down'\n"
+        "[SYS_TRANS]\ng & !up\ng' ^ up\nup' & down'\nn' >= 2 | n' = 0 | n' = 2\n"
+        "[SYS_LIVENESS]\nFALSE\n", "p.structuredslugs")
+    _same_game(parse_spec(prefix), parse_spec(infix))
+
+
+def test_a_line_both_forms_read_keeps_its_meaning() -> None:
+    # ``! a`` and ``a'`` are prefix and infix at once, with one meaning.
+    dsl = read_structuredslugs("[INPUT]\na\n[SYS_TRANS]\n! a\na'\n", "both.structuredslugs")
+    assert dsl.splitlines()[-2:] == ["guarantee G !a", "guarantee G a'"]
+
+
+@pytest.mark.parametrize(("text", "where", "message"), [
+    ("[INPUT]\na\n[SYS_TRANS]\n| a\n", "4:4", "ends too early"),
+    ("[INPUT]\na\n[SYS_TRANS]\n& a q\n", "4:5", "undeclared variable 'q'"),
+    ("[INPUT]\na\n[SYS_TRANS]\n$ 1 ? 3\n", "4:5", "does not name an earlier"),
+    ("[INPUT]\na\n[SYS_TRANS]\n? 0\n", "4:1", "outside a memory buffer"),
+    ("[INPUT]\na\nx:0...3\n[SYS_TRANS]\n| x a\n", "5:3", "'x' is an integer"),
+    # Slugs gives a one-value range no bit at all.
+    ("[INPUT]\na\nx:0...0\n[SYS_TRANS]\n| x@0.0.0 a\n", "5:3", "undeclared variable"),
+    ("[INPUT]\na\n[OUTPUT]\ng\n[ENV_TRANS]\n| a g'\n", "6:1", "ENV_TRANS may not read next"),
+])
+def test_prefix_lines_in_structuredslugs_errors_point_at_the_text(
+        text: str, where: str, message: str) -> None:
+    with pytest.raises(SlugsImportError, match=message) as caught:
+        read_structuredslugs(text, "bad.structuredslugs")
+    assert str(caught.value).startswith(f"bad.structuredslugs:{where}: error:")
+
+
+def test_cli_shows_the_line_of_a_bad_prefix_line(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    bad = tmp_path / "bad.structuredslugs"
+    bad.write_text("[INPUT]\nup\n[SYS_TRANS]\n| ! up' &\n")
+    assert main(["import", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert "bad.structuredslugs:4:10: error: the formula ends too early" in err
+    assert "| ! up' &" in err
+
+
+# --- the format read from the content ------------------------------------------------------
+
+SLUGSIN_BITS = "[INPUT]\nx@0.0.2\nx@1\n[OUTPUT]\ng\n[SYS_TRANS]\n| ! x@1' g'\n"
+STRUCTURED_RANGES = "[INPUT]\nx:0...2\n[OUTPUT]\ng\n[SYS_TRANS]\nx' = 2 -> g'\n"
+STRUCTURED_INFIX = "[INPUT]\na\n[OUTPUT]\ng\n[SYS_TRANS]\na -> g'\n"
+PREFIX_ONLY = "# a comment\n[INPUT]\na\n[OUTPUT]\ng\n[ENV_INIT]\n1\n[SYS_TRANS]\n| ! a g'\n"
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    (SLUGSIN_BITS, "slugsin"),
+    (STRUCTURED_RANGES, "structuredslugs"),
+    (STRUCTURED_INFIX, "structuredslugs"),
+    (PREFIX_ONLY, None),
+    (STRUCTURED_RANGES + "[SYS_LIVENESS]\n$ 1 g\n", "structuredslugs"),
+])
+def test_the_format_is_read_from_the_content(text: str, expected: str | None) -> None:
+    assert detect_format(text) == expected
+
+
+def test_a_file_with_no_slugs_section_is_no_slugs_file() -> None:
+    with pytest.raises(SlugsImportError, match="not a Slugs file"):
+        detect_format("hello\n[section]\nkey = value\n")
+
+
+@pytest.mark.parametrize(("name", "text", "declaration"), [
+    ("waiter.txt", SLUGSIN_BITS, "env x : 0..2"),
+    ("ranges.txt", STRUCTURED_RANGES, "env x : 0..2"),
+    ("infix.txt", STRUCTURED_INFIX, "env a : bool"),
+    ("prefix.txt", PREFIX_ONLY, "env a : bool"),
+    ("named_wrongly.slugsin", STRUCTURED_RANGES, "env x : 0..2"),
+    ("named_wrongly.structuredslugs", SLUGSIN_BITS, "env x : 0..2"),
+])
+def test_cli_import_reads_the_format_from_the_content(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], name: str, text: str,
+        declaration: str) -> None:
+    source = tmp_path / name
+    source.write_text(text)
+    target = tmp_path / "out.gr1"
+    assert main(["import", str(source), "-o", str(target)]) == 0
+    assert declaration in target.read_text()
+    assert main(["check", str(target)]) == 0
+    err = capsys.readouterr().err
+    assert ("reads as" in err) == name.startswith("named_wrongly")
+
+
+def test_cli_import_refuses_a_file_that_is_no_slugs_file(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    source = tmp_path / "notes.txt"
+    source.write_text("just some notes\n")
+    assert main(["import", str(source)]) == 2
+    assert "notes.txt: error: not a Slugs file" in capsys.readouterr().err
+
+
+# --- Slugs' bits of one- and two-value ranges -------------------------------------------
+
+
+def test_structuredslugs_bits_follow_slugs_layout() -> None:
+    # One value: no bit; two values: one bit, x@0.lo.hi.
+    dsl = read_structuredslugs("[INPUT]\nx:3...4\n[OUTPUT]\ny:7...7\n[SYS_TRANS]\n"
+                               "| x@0.3.4 ! x@0.3.4'\n", "bits.structuredslugs")
+    assert "env x : 3..4" in dsl and "sys y : 7..7" in dsl
+    assert "define slugs_bit1 := x = 4" in dsl
