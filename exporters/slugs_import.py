@@ -15,8 +15,11 @@ that its error is told in prefix terms. An integer ``x:lo...hi`` has, as in Slug
 ``x@0.lo.hi``, ``x@1``, ... of ``x - lo``: ceil(log2(hi - lo + 1)) of them, none for one value.
 
 In ``slugsin``, bits named ``x@0.lo.hi``, ``x@1``, ... are read back as one integer ``x`` with
-domain ``lo..hi``, and a bit is written as a condition on ``x`` (a ``define``); each memory buffer
-slot becomes a ``define``. Names go through :func:`mtdra.formats.slugs_names.from_slugs`.
+domain ``lo..hi``. A subformula over the bits of one such integer only is written as comparisons
+of ``x`` over runs of its values (``x >= 4 & x <= 7``), not value by value, and a bit that meets
+other variables is a ``define`` of such a condition (see :class:`_Prefix`); each memory buffer
+slot that a formula reads becomes a ``define``. Names go through
+:func:`mtdra.formats.slugs_names.from_slugs`.
 
 Every problem is a ``SlugsImportError`` (a ``SpecError``) at ``file:line:col``. The result is
 DSL text that our checker accepts (it is checked before it is returned).
@@ -535,8 +538,118 @@ def detect_format(text: str, filename: str = "<input>") -> str | None:
 # --- slugsin -----------------------------------------------------------------------------
 
 
+FOLD_LIMIT = 1 << 12
+"""An integer with at most this many values has the subformulas that read its bits only (one
+copy, current or next) folded into sets of its values (see :class:`_Prefix`)."""
+
+
+@dataclass(frozen=True)
+class _Set:
+    """The values of ``var`` (its next copy if ``primed``) where a formula holds: bit ``i`` of
+    ``mask`` for the value ``var.lo + i``."""
+
+    var: _Var
+    primed: bool
+    mask: int
+
+
+@dataclass
+class _Value:
+    """A prefix subformula read so far: ``expr``, or where it reads the bits of one integer
+    only, ``set`` (with ``expr`` None until :meth:`_Prefix.as_expr` writes it); ``bit`` for a
+    bare bit, which is written as its define."""
+
+    expr: ast.Expr | None
+    set: _Set | None = None
+    bit: tuple[_Var, int] | None = None
+    define: tuple[str, _Value] | None = None  # a buffer slot: its name and formula
+
+
+def _runs(mask: int, size: int) -> list[tuple[int, int]]:
+    """The maximal runs ``(first, last)`` of set bits of ``mask`` among bits ``0..size-1``."""
+    runs: list[tuple[int, int]] = []
+    at = 0
+    while at < size:
+        rest = mask >> at
+        if rest == 0:
+            break
+        at += (rest & -rest).bit_length() - 1
+        clear = ~(mask >> at)
+        last = min(at + (clear & -clear).bit_length() - 1, size) - 1
+        runs.append((at, last))
+        at = last + 1
+    return runs
+
+
+def _bit_runs(var: _Var, k: int) -> list[tuple[int, int]]:
+    """The runs of offsets ``v - lo`` of ``var``'s domain where bit ``k`` of the offset is set."""
+    width, size = 1 << k, var.hi - var.lo + 1
+    return [(start, min(start + width - 1, size - 1)) for start in range(width, size, 2 * width)]
+
+
+def _condition(var: _Var, primed: bool, runs: list[tuple[int, int]]) -> ast.Expr:
+    """``var`` (next if ``primed``) within ``runs`` (offsets from ``lo``), within the domain:
+    the runs, or the negation of the runs between them where that is shorter; a run is one or
+    two comparisons, never one per value."""
+    size = var.hi - var.lo + 1
+    gaps: list[tuple[int, int]] = []
+    at = 0
+    for a, b in runs:
+        if at < a:
+            gaps.append((at, a - 1))
+        at = b + 1
+    if at < size:
+        gaps.append((at, size - 1))
+
+    def cost(spans: list[tuple[int, int]]) -> int:
+        return sum(1 if a == b or a == 0 or b == size - 1 else 2 for a, b in spans)
+
+    name: ast.Expr = ast.Name(var.name)
+    if primed:
+        name = ast.Next(name)
+
+    def compare(op: ast.CmpOp, offset: int) -> ast.Expr:
+        return ast.Compare(op, name, ast.IntConst(var.lo + offset))
+
+    def union(spans: list[tuple[int, int]]) -> ast.Expr:
+        result: ast.Expr | None = None
+        for a, b in spans:
+            if a == 0 and b == size - 1:
+                return ast.BoolConst(True)
+            if a == b:
+                term = compare(ast.CmpOp.EQ, a)
+            elif a == 0:
+                term = compare(ast.CmpOp.LE, b)
+            elif b == size - 1:
+                term = compare(ast.CmpOp.GE, a)
+            else:
+                term = ast.Binary(ast.BinOp.AND, compare(ast.CmpOp.GE, a),
+                                  compare(ast.CmpOp.LE, b))
+            result = term if result is None else ast.Binary(ast.BinOp.OR, result, term)
+        return result if result is not None else ast.BoolConst(False)
+
+    if cost(gaps) < cost(runs):
+        return ast.Not(union(gaps)) if gaps else ast.BoolConst(True)
+    return union(runs)
+
+
+def _full(var: _Var) -> int:
+    return (1 << (var.hi - var.lo + 1)) - 1
+
+
+_FOLD: dict[str, Callable[[int, int], int]] = {
+    "&": lambda x, y: x & y, "|": lambda x, y: x | y, "^": lambda x, y: x ^ y}
+
+
 class _Prefix:
-    """Reader of one slugsin formula (prefix notation with memory buffers)."""
+    """Reader of one slugsin formula (prefix notation with memory buffers).
+
+    A subformula that reads the bits of one integer only, of one copy (current or next), is
+    kept as the set of the integer's values where it holds, and written as comparisons of the
+    integer (:func:`_condition`) where it meets the rest of the formula, rather than as the
+    formula over the bits; a bare bit that meets other variables is a ``define`` of such a
+    condition. Both mean the same within the integer's domain, which our integers never leave
+    (the bits' defines hold only there, too)."""
 
     def __init__(self, reader: _Reader, line: _Line, bits: dict[str, tuple[_Var, int]],
                  bit_defines: dict[tuple[str, int], str], counter: list[int]) -> None:
@@ -547,7 +660,7 @@ class _Prefix:
         self.counter = counter
         self.tokens = [(m.group(0), m.start() + line.col) for m in re.finditer(r"\S+", line.text)]
         self.pos = 0
-        self.buffers: list[list[str]] = []
+        self.buffers: list[list[_Value]] = []
         self.reads: set[tuple[str, bool]] = set()
 
     def fail(self, message: str, at: int | None = None) -> SlugsImportError:
@@ -557,7 +670,7 @@ class _Prefix:
         return self.reader.error(message, self.line.number, col, len(text))
 
     def parse(self) -> ast.Expr:
-        result = self.expr()
+        result = self.as_expr(self.expr())
         if self.pos != len(self.tokens):
             raise self.fail(f"unexpected {self.tokens[self.pos][0]!r} after a whole formula")
         return result
@@ -569,74 +682,113 @@ class _Prefix:
         self.pos += 1
         return self.tokens[self.pos - 1][0]
 
-    def expr(self) -> ast.Expr:
+    def as_expr(self, value: _Value) -> ast.Expr:
+        """The formula of ``value``, written on first need (a buffer slot's define too)."""
+        if value.expr is None and value.define is not None:
+            name, body = value.define
+            self.reader.defines.append(f"define {name} := {print_expr(self.as_expr(body))}")
+            value.expr = ast.Name(name)
+        if value.expr is None:
+            found = value.set
+            assert found is not None
+            if value.bit is not None:
+                value.expr = self.bit_define(*value.bit, found.primed)
+            else:
+                value.expr = _condition(found.var, found.primed,
+                                        _runs(found.mask, found.var.hi - found.var.lo + 1))
+        return value.expr
+
+    def bit_define(self, var: _Var, k: int, primed: bool) -> ast.Expr:
+        key = (var.name, k)
+        if key not in self.bit_defines:
+            self.counter[0] += 1
+            define = f"slugs_bit{self.counter[0]}"
+            self.bit_defines[key] = define
+            body = print_expr(_condition(var, False, _bit_runs(var, k)))
+            self.reader.defines.append(f"define {define} := {body}")
+        result: ast.Expr = ast.Name(self.bit_defines[key])
+        return ast.Next(result) if primed else result
+
+    def combine(self, tok: str, left: _Value, right: _Value) -> _Value:
+        a, b = left.set, right.set
+        # A constant next to a set is the set of all or of no values.
+        if a is not None and b is None and isinstance(right.expr, ast.BoolConst):
+            b = _Set(a.var, a.primed, _full(a.var) if right.expr.value else 0)
+        if b is not None and a is None and isinstance(left.expr, ast.BoolConst):
+            a = _Set(b.var, b.primed, _full(b.var) if left.expr.value else 0)
+        if a is not None and b is not None and a.var is b.var and a.primed == b.primed:
+            return _Value(None, _Set(a.var, a.primed, _FOLD[tok](a.mask, b.mask)))
+        x, y = self.as_expr(left), self.as_expr(right)
+        if tok == "^":
+            return _Value(ast.Compare(ast.CmpOp.NE, x, y))
+        return _Value(ast.Binary(ast.BinOp.AND if tok == "&" else ast.BinOp.OR, x, y))
+
+    def expr(self) -> _Value:
         at = self.pos
         tok = self.take()
         if tok == "!":
-            return ast.Not(self.expr())
-        if tok in ("&", "|"):
-            op = ast.BinOp.AND if tok == "&" else ast.BinOp.OR
-            return ast.Binary(op, self.expr(), self.expr())
-        if tok == "^":
-            return ast.Compare(ast.CmpOp.NE, self.expr(), self.expr())
+            inner = self.expr()
+            if inner.set is not None:
+                found = inner.set
+                return _Value(None, _Set(found.var, found.primed, ~found.mask & _full(found.var)))
+            return _Value(ast.Not(self.as_expr(inner)))
+        if tok in ("&", "|", "^"):
+            left = self.expr()
+            return self.combine(tok, left, self.expr())
         if tok in ("0", "1"):
-            return ast.BoolConst(tok == "1")
+            return _Value(ast.BoolConst(tok == "1"))
         if tok == "$":
             return self.memory(at)
         if tok == "?":
             return self.recall(at)
         return self.name(tok, at)
 
-    def memory(self, at: int) -> ast.Expr:
+    def memory(self, at: int) -> _Value:
         count = self.take()
         if not count.isdigit() or int(count) == 0:
             raise self.fail("'$' needs a positive number of formulas", at + 1)
-        slots: list[str] = []
+        slots: list[_Value] = []
         self.buffers.append(slots)
         for _ in range(int(count)):
             body = self.expr()
             self.counter[0] += 1
-            name = f"slugs_m{self.counter[0]}"
-            self.reader.defines.append(f"define {name} := {print_expr(body)}")
-            slots.append(name)
+            # A slot is written as a define when a formula needs it, and is still its set
+            # where it has one; a slot read only inside sets needs no define.
+            slots.append(_Value(None, body.set, define=(f"slugs_m{self.counter[0]}", body)))
         self.buffers.pop()
-        return ast.Name(slots[-1])
+        return slots[-1]
 
-    def recall(self, at: int) -> ast.Expr:
+    def recall(self, at: int) -> _Value:
         index = self.take()
         if not self.buffers:
             raise self.fail("'?' outside a memory buffer '$'", at)
         if not index.isdigit() or int(index) >= len(self.buffers[-1]):
             raise self.fail(f"'? {index}' does not name an earlier formula of the buffer", at)
-        return ast.Name(self.buffers[-1][int(index)])
+        return self.buffers[-1][int(index)]
 
-    def name(self, tok: str, at: int) -> ast.Expr:
+    def name(self, tok: str, at: int) -> _Value:
         primed = tok.endswith("'")
         base = tok[:-1] if primed else tok
         found = self.bits.get(base)
         if found is not None:
             var, k = found
-            key = (var.name, k)
-            if key not in self.bit_defines:
-                self.counter[0] += 1
-                define = f"slugs_bit{self.counter[0]}"
-                self.bit_defines[key] = define
-                values = [v for v in range(var.lo, var.hi + 1) if ((v - var.lo) >> k) & 1]
-                body = " | ".join(f"{var.name} = {v}" for v in values) or "false"
-                self.reader.defines.append(f"define {define} := {body}")
             self.reads.add((var.name, primed))
-            result: ast.Expr = ast.Name(self.bit_defines[key])
-        else:
-            var_or_none = self.reader.vars.get(base)
-            if var_or_none is not None and not var_or_none.is_bool:
-                raise self.fail(f"{base!r} is an integer: a prefix formula reads its bits "
-                                f"('{base}@0.{var_or_none.lo}.{var_or_none.hi}', '{base}@1', "
-                                "...), not the integer", at)
-            if var_or_none is None:
-                raise self.fail(f"undeclared variable {base!r}", at)
-            self.reads.add((var_or_none.name, primed))
-            result = ast.Name(var_or_none.name)
-        return ast.Next(result) if primed else result
+            if var.hi - var.lo + 1 > FOLD_LIMIT:
+                return _Value(self.bit_define(var, k, primed))
+            mask = 0
+            for a, b in _bit_runs(var, k):
+                mask |= ((1 << (b - a + 1)) - 1) << a
+            return _Value(None, _Set(var, primed, mask), (var, k))
+        var_or_none = self.reader.vars.get(base)
+        if var_or_none is not None and not var_or_none.is_bool:
+            raise self.fail(f"{base!r} is an integer: a prefix formula reads its bits "
+                            f"('{base}@0.{var_or_none.lo}.{var_or_none.hi}', '{base}@1', "
+                            "...), not the integer", at)
+        if var_or_none is None:
+            raise self.fail(f"undeclared variable {base!r}", at)
+        self.reads.add((var_or_none.name, primed))
+        result: ast.Expr = ast.Name(var_or_none.name)
+        return _Value(ast.Next(result) if primed else result)
 
 
 def _read_slugsin(text: str, filename: str) -> str:

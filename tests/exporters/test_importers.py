@@ -240,3 +240,44 @@ def test_structuredslugs_bits_follow_slugs_layout() -> None:
                                "| x@0.3.4 ! x@0.3.4'\n", "bits.structuredslugs")
     assert "env x : 3..4" in dsl and "sys y : 7..7" in dsl
     assert "define slugs_bit1 := x = 4" in dsl
+
+
+# --- the bits of an integer written as comparisons of the integer --------------------------
+
+FOLD_DECLARATIONS = "[INPUT]\nx@0.2.7\nx@1\nx@2\n[OUTPUT]\ng\n"
+
+
+def test_slugsin_formulas_over_the_bits_of_one_integer_become_comparisons() -> None:
+    # x in 2..7 has the bits of x - 2. "| ! x@2' x@0.2.7'": x' - 2 < 4 or odd, so every
+    # value but 6; the buffer holds x's bit 1 (x in 4..5) and g or its negation; the last
+    # line holds for all values (true within the domain).
+    dsl = read_slugsin(
+        FOLD_DECLARATIONS + "[SYS_TRANS]\n| ! x@2' x@0.2.7'\n$ 2 x@1 | g ! ? 0\n"
+        "[SYS_LIVENESS]\n| | x@0.2.7 ! x@0.2.7 0\n", "fold.slugsin")
+    assert "guarantee G !(x' = 6)" in dsl
+    assert "define slugs_m2 := g | (x <= 3 | x >= 6)" in dsl
+    assert "guarantee G F true" in dsl
+    assert "slugs_bit" not in dsl and "slugs_m1" not in dsl
+    infix = ("env x : 2..7\nsys g : bool\nguarantee G (x' - 2 < 4 | x' = 3 | x' = 5 | x' = 7)\n"
+             "guarantee G (g | !(x = 4 | x = 5))\nguarantee G F true\n")
+    _same_game(parse_spec(dsl), parse_spec(infix))
+
+
+def test_a_bit_next_to_other_variables_is_a_define_of_runs_of_values() -> None:
+    dsl = read_slugsin(FOLD_DECLARATIONS + "[SYS_TRANS]\n& g' x@1'\n^ g x@0.2.7\n",
+                       "runs.slugsin")
+    assert "define slugs_bit1 := x >= 4 & x <= 5" in dsl
+    assert "define slugs_bit2 := x = 3 | x = 5 | x = 7" in dsl
+    assert "guarantee G (g' & slugs_bit1')" in dsl
+    infix = ("env x : 2..7\nsys g : bool\nguarantee G (g' & (x' = 4 | x' = 5))\n"
+             "guarantee G (g != (x = 3 | x = 5 | x = 7))\n")
+    _same_game(parse_spec(dsl), parse_spec(infix))
+
+
+@settings(max_examples=examples(40), deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(spec=gr1_specs(max_env_bits=3, max_sys_bits=4))
+def test_folded_slugsin_keeps_the_bdds_of_the_bits(spec: GR1Spec) -> None:
+    # The exporter writes integer comparisons as circuits over the bits, which the importer
+    # folds back; the BDDs within the domains are those of the original spec.
+    back = _round_trip(spec, "slugsin")
+    _same_game(spec, back)
