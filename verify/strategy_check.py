@@ -27,27 +27,27 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from operator import itemgetter
 
 from mtdra.errors import InputError
 from mtdra.formats.strategy_file import StrategyFile, StrategyState, read_strategy
 from mtdra.formats.values import Value
-from mtdra.spec.ast import BoolConst, Next, Side
+from mtdra.spec.ast import BoolConst, Expr, Next, Side
 from mtdra.spec.gr1spec import GR1Part, GR1Spec, InitMode, Kind, Semantics
 from mtdra.verify.evaluate import (
     EvaluationError,
-    Evaluator,
     Valuation,
     compile_formula,
-    compile_partial,
     holds,
+    names_read,
 )
 from mtdra.verify.graph import shortest_path, strongly_connected_components
+from mtdra.verify.moves import MoveSearch
 from mtdra.verify.report import CheckResult, Counterexample, Pairs, TraceStep, ViolationKind
 from mtdra.verify.valuations import (
     format_valuation,
     part_label,
     satisfying_moves,
-    search_valuations,
 )
 
 EXPLICIT_LIMIT = 10_000_000
@@ -124,10 +124,10 @@ class _Product:
         self.env_live = spec.parts_of(Side.ASSUME, Kind.LIVENESS) or (true,)
         self.sys_live = spec.parts_of(Side.GUARANTEE, Kind.LIVENESS)
         # Compiled once: formulas can be large, and hashing one for a cache costs its size.
-        self.env_rule = [compile_partial(p.formula) for p in self.env_safety]
-        self.sys_rule = [compile_formula(p.formula) for p in self.sys_safety]
-        self.env_goals = [compile_formula(p.formula) for p in self.env_live]
-        self.sys_goals = [compile_formula(p.formula) for p in self.sys_live]
+        self.env_moves = MoveSearch(spec.env_vars, [p.formula for p in self.env_safety])
+        self.sys_rule = [_Remembered(p.formula) for p in self.sys_safety]
+        self.env_goals = [_Remembered(p.formula) for p in self.env_live]
+        self.sys_goals = [_Remembered(p.formula) for p in self.sys_live]
 
     def label(self, part: GR1Part) -> str:
         return part_label(self.spec, part)
@@ -159,7 +159,7 @@ class _Product:
 
     def legal_moves(self, values: Valuation) -> list[dict[str, Value]]:
         """Every env next valuation allowed by the env safety parts from ``values``."""
-        return search_valuations(self.spec.env_vars, self.env_rule, values)
+        return self.env_moves.moves(values)
 
     def violated_safety(self, now: Valuation, then: Valuation) -> GR1Part | None:
         """The first system safety part the transition (now, then) breaks, None if none."""
@@ -167,6 +167,36 @@ class _Product:
             if not _truth(check(now, then)):
                 return part
         return None
+
+
+class _Remembered:
+    """A formula's exact evaluator, with each value remembered under the current and next
+    values of the names the formula reads: a core formula's value depends on nothing else, and
+    transitions of a product repeat those few values far more often than whole valuations."""
+
+    def __init__(self, formula: Expr) -> None:
+        self.exact = compile_formula(formula)
+        now, then = names_read(formula)
+        self.now = _reader(now)
+        self.then = _reader(then)
+        self.values: dict[tuple[object, object], Value] = {}
+
+    def __call__(self, now: Valuation, then: Valuation) -> Value:
+        try:
+            key = (self.now(now), self.then(then))
+        except KeyError:
+            return self.exact(now, then)  # raises the evaluator's own error for the name
+        value = self.values.get(key)
+        if value is None:
+            value = self.values[key] = self.exact(now, then)
+        return value
+
+
+def _reader(names: frozenset[str]) -> Callable[[Valuation], object]:
+    """A function from a valuation to its values of ``names`` (a fixed order), as a key."""
+    if not names:
+        return lambda values: ()
+    return itemgetter(*sorted(names))
 
 
 def _pairs(valuation: Valuation, names: Sequence[str]) -> Pairs:
@@ -312,7 +342,7 @@ def _explore(product: _Product, progress: Progress | None = None
     return exploration, None
 
 
-def _mask(parts: Sequence[Evaluator], now: Valuation, then: Valuation) -> int:
+def _mask(parts: Sequence[_Remembered], now: Valuation, then: Valuation) -> int:
     return sum(1 << k for k, part in enumerate(parts) if _truth(part(now, then)))
 
 
@@ -342,8 +372,13 @@ def _check_liveness(product: _Product, exploration: _Exploration) -> Counterexam
         successors: dict[int, list[int]] = {}
         for e in edges:
             successors.setdefault(e.source, []).append(e.target)
-        for component in strongly_connected_components(nodes, successors):
-            inside = [e for e in edges if e.source in component and e.target in component]
+        components = strongly_connected_components(nodes, successors)
+        member = {node: c for c, component in enumerate(components) for node in component}
+        internal: list[list[_Edge]] = [[] for _ in components]
+        for e in edges:
+            if member[e.source] == member[e.target]:
+                internal[member[e.source]].append(e)
+        for component, inside in zip(components, internal, strict=True):
             met = 0
             for e in inside:
                 met |= e.env_live
