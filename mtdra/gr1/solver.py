@@ -170,7 +170,8 @@ def solve(
     limits are the pipeline's, :func:`mtdra.gr1.pipeline.synthesize`).
 
     With ``early_stop`` the solver returns as soon as the initial condition fails for the
-    current z (z only shrinks, so it would fail for W too); such a Solution is not ``complete``.
+    current z, checked each time a goal shrinks it (z only shrinks, so it would fail for W
+    too); such a Solution is not ``complete``.
     ``warm_start`` reuses the x fixpoints of the previous z iteration (see ``_x_fixpoint``).
     ``progress``, if given, is called with a one-line report at each y iteration and after
     each z iteration (the caller throttles it).
@@ -211,10 +212,15 @@ def solve_game(
     init = options.init
     began = time.perf_counter()
     solver = _Fixpoint(game, Cpre(game, options.semantics), options.warm_start, progress)
+    if early_stop:
+        solver.lost = lambda z: not initial_condition_holds(game, init, z)
     stopped_early = False
     z = game.domain if start is None else start & game.domain
     while True:
         new_z = solver.z_step(z)
+        if solver.stopped:
+            z, stopped_early = new_z, True
+            break
         if progress is not None:
             progress(f"z iteration {solver.z_iterations}: {node_count(new_z)} nodes, "
                      f"y {solver.y_iterations}, x {solver.x_iterations}, "
@@ -222,9 +228,6 @@ def solve_game(
         if new_z == z:
             break
         z = new_z
-        if early_stop and not initial_condition_holds(game, init, z):
-            stopped_early = True
-            break
         if solver.repeats(z):
             break
     realizable = not stopped_early and initial_condition_holds(game, init, z)
@@ -259,17 +262,38 @@ class _Fixpoint:
         self._previous: dict[tuple[int, int], list[Node]] = {}
         # The last y of each goal in the previous z iteration.
         self._last_y: list[Node] = []
+        # Whether a z already fails the initial condition (then, since z only shrinks, so
+        # does the winning region); z_step stops its pass at the first goal that makes z
+        # fail it, and sets ``stopped``.
+        self.lost: Callable[[Node], bool] | None = None
+        self.stopped = False
 
     def z_step(self, z: Node) -> Node:
+        """One pass of the outer νz over every goal, starting from ``z``; returns the new z.
+
+        The passes iterate chaotically (Gauss-Seidel rather than Jacobi): each goal's μy is
+        computed inside the z that the goals before it in the same pass have left, not the z
+        the pass started from. The greatest fixpoint is the same. Every ``f_j(z) =
+        μy. ∨_i νx. …`` is monotone in z, and a step ``z ∧ f_j(z)`` from a z that contains
+        the greatest fixpoint W keeps it (``W ⊆ f_j(W) ⊆ f_j(z)``); a pass that changes
+        nothing leaves a z with ``z ⊆ f_j(z)`` for every j, which lies inside W. So the loop
+        ends at W, in fewer passes, each on smaller sets. In that last pass z does not change,
+        so every goal's rings are those of W, as strategy extraction needs. The z each goal
+        sees only shrinks from one pass to the next, which keeps the warm start sound.
+        """
         game, m = self.game, self.game.manager
         self.z_iterations += 1
-        z_next = game.table.prime(z)
         new_z = z
+        z_next = game.table.prime(z)
         all_y: list[tuple[Node, ...]] = []
         all_x: list[tuple[tuple[Node, ...], ...]] = []
         current: dict[tuple[int, int], list[Node]] = {}
         self._last_y = []
+        primed = z  # the set z_next is the next-step copy of
         for j, sys_goal in enumerate(game.sys_goals):
+            inside = new_z  # this goal's z: what the goals before it left
+            if inside != primed:
+                primed, z_next = inside, game.table.prime(inside)
             toward_goal = sys_goal & z_next
             y = m.false
             rings: list[Node] = []
@@ -287,7 +311,8 @@ class _Fixpoint:
                 xs: list[Node] = []
                 for i, env_goal in enumerate(game.env_goals):
                     r = len(rings)
-                    x = self._x_fixpoint(z, reach, env_goal, self._previous.get((j, i)), r)
+                    x = self._x_fixpoint(inside, reach, env_goal,
+                                         self._previous.get((j, i)), r)
                     current.setdefault((j, i), []).append(x)
                     xs.append(x)
                     new_y |= x
@@ -295,9 +320,18 @@ class _Fixpoint:
                     break
                 rings.append(new_y)
                 ring_x.append(tuple(xs))
+                if new_y == inside:
+                    # Every x fixpoint lies inside this goal's z, so y cannot grow past it:
+                    # this is the least fixpoint, without the round that would confirm it.
+                    y = new_y
+                    break
                 reach |= self.cpre.inner(game.table.prime(new_y & ~y))
                 y = new_y
-            new_z &= y
+            shrunk = new_z & y
+            if self.lost is not None and shrunk != new_z and self.lost(shrunk):
+                self.stopped = True
+                return shrunk
+            new_z = shrunk
             self._last_y.append(y)
             all_y.append(tuple(rings))
             all_x.append(tuple(ring_x))
