@@ -15,7 +15,8 @@ Two layers use these classes:
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
 from enum import Enum
 from typing import assert_never
 
@@ -216,6 +217,30 @@ def children(e: Expr) -> tuple[Expr, ...]:
         case Quantifier(binders=binders, guard=guard, body=body):
             bounds = tuple(x for b in binders for x in (b.lo, b.hi))
             return (*bounds, *(() if guard is None else (guard,)), body)
+        case _:
+            assert_never(e)
+
+
+def with_children(e: Expr, kids: Sequence[Expr]) -> Expr:
+    """``e`` with its operands replaced by ``kids``, given in the order of :func:`children`."""
+    if isinstance(e, Binary | Compare | Arith | Until):
+        return replace(e, left=kids[0], right=kids[1])
+    if isinstance(e, Not | Next | Temporal):
+        return replace(e, arg=kids[0])
+    match e:
+        case Name() | BoolConst() | IntConst():
+            return e
+        case Index():
+            base = kids[0]
+            assert isinstance(base, Name)
+            return replace(e, base=base, indices=tuple(kids[1:]))
+        case Tuple():
+            return replace(e, items=tuple(kids))
+        case Quantifier(binders=binders, guard=guard):
+            bounds = iter(kids)
+            new_binders = tuple(replace(b, lo=next(bounds), hi=next(bounds)) for b in binders)
+            new_guard = None if guard is None else next(bounds)
+            return replace(e, binders=new_binders, guard=new_guard, body=next(bounds))
         case _:
             assert_never(e)
 

@@ -15,6 +15,7 @@ turned into the AST by an explicit stack (:func:`_build`), not by lark's recursi
 
 from __future__ import annotations
 
+from dataclasses import replace
 from functools import cache
 from typing import TYPE_CHECKING, Any
 
@@ -47,8 +48,8 @@ _CMPOPS = {op.value: op for op in ast.CmpOp}
 MAX_DEPTH = 400
 """Deepest nesting of a formula's operators that a spec may have. The checker, the expander
 and the BDD compiler walk formulas recursively, within Python's recursion limit (1000 frames);
-400 levels leave room for the frames each of them needs per level. Long conjunctions and
-disjunctions written in one formula count one level per operator."""
+400 levels leave room for the frames each of them needs per level. A formula deeper than that
+has its long conjunctions and disjunctions rebalanced first (:func:`shallow`)."""
 
 
 def _span_of(meta: Any) -> Span | None:
@@ -220,15 +221,80 @@ def _build(tree: Any) -> Any:
     return done[0]
 
 
-def _check_depth(spec: ast.Spec, text: str, filename: str | None) -> None:
-    """A :class:`SpecError` at the first formula nested deeper than :data:`MAX_DEPTH`."""
+def _check_depth(spec: ast.Spec, text: str, filename: str | None) -> ast.Spec:
+    """``spec`` with each formula deeper than :data:`MAX_DEPTH` rebuilt by :func:`shallow`;
+    a :class:`SpecError` at the first formula that is still too deep."""
+    statements = []
     for statement in spec.statements:
-        for expr in _formulas_of(statement):
-            deep = too_deep(expr)
+        if isinstance(statement, ast.Define | ast.Part):
+            expr = statement.body if isinstance(statement, ast.Define) else statement.formula
+            flat = shallow(expr)
+            deep = too_deep(flat)
             if deep is not None:
                 raise SpecError(f"this formula nests more than {MAX_DEPTH} operators deep",
                                 getattr(deep, "span", None), filename=filename, source=text,
                                 hint=DEPTH_HINT)
+            if flat is not expr:
+                statement = (replace(statement, body=flat) if isinstance(statement, ast.Define)
+                             else replace(statement, formula=flat))
+        statements.append(statement)
+    return replace(spec, statements=tuple(statements))
+
+
+def shallow(expr: ast.Expr) -> ast.Expr:
+    """``expr`` itself when it nests at most :data:`MAX_DEPTH` operators deep; otherwise the
+    same formula with every chain of one associative connective (``a & b & c …``, or ``|``)
+    rebuilt as a balanced tree of its operands, left to right, so that a conjunction of
+    thousands of parts is about log2 of that deep. Formulas within the limit keep the tree
+    they were parsed to. The printer writes a balanced chain so that it parses back to the
+    same tree (a right operand in parentheses), so such formulas still round-trip."""
+    if too_deep(expr) is None:
+        return expr
+    done: dict[int, ast.Expr] = {}
+    stack: list[tuple[ast.Expr, bool]] = [(expr, False)]
+    while stack:
+        node, ready = stack.pop()
+        if id(node) in done and not ready:
+            continue
+        op = node.op if isinstance(node, ast.Binary) and node.op in _ASSOCIATIVE else None
+        operands = _chain(node, op) if op is not None else ast.children(node)
+        if not ready:
+            stack.append((node, True))
+            stack.extend((child, False) for child in reversed(operands))
+            continue
+        built = [done[id(child)] for child in operands]
+        if op is not None:
+            done[id(node)] = _balanced(op, built, 0, len(built))
+        else:
+            done[id(node)] = ast.with_children(node, built) if operands else node
+    return done[id(expr)]
+
+
+_ASSOCIATIVE = (ast.BinOp.AND, ast.BinOp.OR)
+
+
+def _chain(node: ast.Expr, op: ast.BinOp) -> list[ast.Expr]:
+    """The operands, left to right, of the chain of ``op`` whose top is ``node``."""
+    operands: list[ast.Expr] = []
+    stack = [node]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, ast.Binary) and item.op is op:
+            stack.extend((item.right, item.left))
+        else:
+            operands.append(item)
+    return operands
+
+
+def _balanced(op: ast.BinOp, terms: list[ast.Expr], start: int, stop: int) -> ast.Expr:
+    if stop - start == 1:
+        return terms[start]
+    middle = start + (stop - start) // 2
+    left, right = _balanced(op, terms, start, middle), _balanced(op, terms, middle, stop)
+    first, last = getattr(left, "span", None), getattr(right, "span", None)
+    span = (Span(first.line, first.col, last.end_line, last.end_col)
+            if first is not None and last is not None else None)
+    return ast.Binary(op, left, right, span)
 
 
 DEPTH_HINT = "split it into several parts: each assume and guarantee is a conjunct of its own"
@@ -264,8 +330,7 @@ def parse_text(text: str, filename: str | None = None) -> ast.Spec:
         raise error.located(filename, text) from None
     except lalr_parser.UnexpectedInput as error:
         raise _syntax_error(error, text, filename) from None
-    _check_depth(result, text, filename)
-    return result
+    return _check_depth(result, text, filename)
 
 
 def _syntax_error(error: Any, text: str,

@@ -24,7 +24,17 @@ from hypothesis import strategies as st
 from profiles import examples
 from spec_gen import KEYWORDS
 
-from mtdra.spec import Kind, SpecError, ast, check_text, parse_spec, parse_text, print_expr
+from mtdra.gr1.solver import solve
+from mtdra.spec import (
+    Kind,
+    SpecError,
+    ast,
+    check_text,
+    parse_spec,
+    parse_text,
+    print_expr,
+    print_spec,
+)
 from mtdra.spec.parser import MAX_DEPTH
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -191,7 +201,7 @@ def test_overlong_integer_literal_is_a_spec_error() -> None:
 
 @pytest.mark.parametrize("text", [
     "sys x\nguarantee " + "!" * 5000 + "x\n",
-    "sys x\nguarantee " + " | ".join(["x"] * 3000) + "\n",
+    "sys x\nguarantee " + " | ".join(["!" * 500 + "x"] * 3) + "\n",
 ])
 def test_deep_nesting_is_a_spec_error(text: str) -> None:
     with pytest.raises(SpecError, match=f"nests more than {MAX_DEPTH} operators deep"):
@@ -442,7 +452,7 @@ def _chain(operator: str, count: int) -> str:
     return "sys a\nguarantee G (" + f" {operator} ".join(["a"] * count) + ")\n"
 
 
-@pytest.mark.parametrize("operator", ["->", "&", "|", "<->"])
+@pytest.mark.parametrize("operator", ["->", "<->"])
 def test_a_formula_nested_deeper_than_the_limit_is_a_located_error(operator: str) -> None:
     text = _chain(operator, 20_000)
     with pytest.raises(SpecError) as caught:
@@ -452,6 +462,68 @@ def test_a_formula_nested_deeper_than_the_limit_is_a_located_error(operator: str
     assert error.span is not None and error.span.line == 2
     shown = str(error).splitlines()
     assert shown[0].startswith("deep.gr1:2:") and len(shown[1]) < 120
+
+
+def _depth(expr: ast.Expr) -> int:
+    deepest, stack = 0, [(expr, 1)]
+    while stack:
+        node, depth = stack.pop()
+        deepest = max(deepest, depth)
+        stack.extend((child, depth + 1) for child in ast.children(node))
+    return deepest
+
+
+@pytest.mark.parametrize("operator", ["&", "|"])
+def test_a_long_chain_of_one_associative_connective_is_rebalanced(operator: str) -> None:
+    """20,000 operands of ``&`` (or ``|``) in one formula, 20,000 levels as parsed, are
+    rebuilt as a balanced tree: accepted, about log2(20,000) deep, the operands in their order,
+    and the printed spec parses back to the same tree."""
+    count = 20_000
+    text = ("sys a[0..19999]\nguarantee G ("
+            + f" {operator} ".join(f"a[{k}]" for k in range(count)) + ")\n")
+    surface = parse_text(text, "long.gr1")
+    (part,) = [s for s in surface.statements if isinstance(s, ast.Part)]
+    assert _depth(part.formula) <= 20
+    assert ast.names_in(part.formula) == ("a",)
+    assert [print_expr(i) for i in _leaves(part.formula)] == [str(k) for k in range(count)]
+    assert parse_text(print_spec(surface)) == surface
+    spec = parse_spec(text, "long.gr1")
+    assert len(spec.sys_safety) == 1
+
+
+def _leaves(expr: ast.Expr) -> list[ast.Expr]:
+    """The index expressions of the array elements in ``expr``, left to right."""
+    found: list[ast.Expr] = []
+    stack = [expr]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, ast.Index):
+            found.extend(node.indices)
+        else:
+            stack.extend(reversed(ast.children(node)))
+    return found
+
+
+def test_a_chain_within_the_limit_keeps_the_tree_it_was_parsed_to() -> None:
+    surface = parse_text("sys a, b, c, d\nguarantee a & b & c & d\n")
+    (part,) = [s for s in surface.statements if isinstance(s, ast.Part)]
+    left = part.formula
+    assert isinstance(left, ast.Binary) and isinstance(left.left, ast.Binary)
+    assert isinstance(left.left.left, ast.Binary) and left.right == ast.Name("d")
+
+
+@pytest.mark.parametrize("goals", [("g0", "g1"), ("g0 & g1",)])
+def test_a_rebalanced_conjunction_solves_as_its_parts_do(goals: tuple[str, ...]) -> None:
+    """A mutual exclusion of 30 outputs written as one conjunction of its 435 pairs (deeper
+    than the limit as written) gives the verdict of the same pairs written as 435 parts:
+    realizable when g0 and g1 need only take turns, not when they must hold together."""
+    names = [f"g{k}" for k in range(30)]
+    pairs = [f"G !({a} & {b})" for i, a in enumerate(names) for b in names[i + 1:]]
+    head = "sys " + ", ".join(names) + "\n" + "".join(f"guarantee G F ({g})\n" for g in goals)
+    one = parse_spec(head + "guarantee " + " & ".join(pairs) + "\n", "one.gr1")
+    many = parse_spec(head + "".join(f"guarantee {p}\n" for p in pairs), "many.gr1")
+    expected = len(goals) == 2
+    assert solve(one).realizable is solve(many).realizable is expected
 
 
 def test_a_formula_at_the_limit_goes_through_every_stage(tmp_path: Path) -> None:
