@@ -23,7 +23,7 @@ from mtdra.spec.ast import Expr
 from mtdra.spec.gr1spec import GR1Spec, Variable
 from mtdra.symbolic.compiler import Compiler
 from mtdra.symbolic.encoding import VarTable, variable_order
-from mtdra.symbolic.manager import make_manager
+from mtdra.symbolic.manager import keep_pairs, make_manager
 from mtdra.symbolic.order import related_groups
 
 
@@ -96,6 +96,14 @@ def encode(
     groups = related_groups(spec) if order == "related" else []
     table = VarTable(manager, spec.variables, bdd_order, interleave=order == "interleave",
                      groups=groups)
+    if reorder:
+        # A boolean and its next-step copy are read together by nearly every safety part
+        # that mentions it (x' against x); sifting them apart costs reordering time and
+        # rarely finds a smaller BDD. Integers stay free: their digits are interleaved with
+        # those they are compared with, and pairing those digits made the grid games slower
+        # (docs/performance.md).
+        keep_pairs(manager, [d for v in spec.variables if v.is_bool
+                             for d in table.digits(v.name)])
     return Compiler(table)
 
 

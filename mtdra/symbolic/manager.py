@@ -80,6 +80,18 @@ def load_dd() -> None:
         del sys.modules["networkx"]
 
 
+def keep_pairs(manager: Manager, firsts: Sequence[str]) -> None:
+    """Have CUDD's reordering move each variable of ``firsts`` together with the variable
+    declared right after it (its next-step copy), as one block; the pure-Python backend has
+    no such blocks and is left as it is. Call it before any BDD is built."""
+    if type(manager).__module__ != "dd.cudd" or not firsts:
+        return
+    import dd.cudd
+
+    assert isinstance(manager, dd.cudd.BDD)
+    manager.group(dict.fromkeys(firsts, 2))
+
+
 def and_exists(manager: Manager, u: Node, v: Node, qvars: Sequence[str]) -> Node:
     """``∃ qvars. u ∧ v``: with CUDD one relational product (``Cudd_bddAndAbstract``), which
     never builds the conjunction in full; with the pure-Python backend the plain two steps."""
