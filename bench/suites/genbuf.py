@@ -76,9 +76,9 @@ from __future__ import annotations
 
 from bench.suites import all_of, binary_literals, bit_width
 
-SIZES = range(1, 17)
-"""The sender counts of SYNTCOMP's ``genbuf`` family, 1 to 16 (its later sizes, 20 to 64,
-come in steps)."""
+SIZES = range(1, 65)
+"""The sender counts the generator takes: SYNTCOMP's ``genbuf`` family has 1 to 16, and its
+later sizes come in steps up to 64."""
 
 RECEIVERS = (0, 1)
 """The receivers; the round robin of G7 is written for two, as in the paper."""

@@ -53,10 +53,10 @@ def _realizable(text: str, name: str) -> bool:
 
 
 def test_the_published_sizes() -> None:
-    """AMBA with 2 to 12 masters, GenBuf with 1 to 16 senders (the module docstrings say
+    """AMBA with 2 to 12 masters, GenBuf with 1 to 64 senders (the module docstrings say
     where these ranges come from)."""
     assert (AMBA_SIZES.start, AMBA_SIZES.stop, AMBA_SIZES.step) == (2, 13, 1)
-    assert (GENBUF_SIZES.start, GENBUF_SIZES.stop, GENBUF_SIZES.step) == (1, 17, 1)
+    assert (GENBUF_SIZES.start, GENBUF_SIZES.stop, GENBUF_SIZES.step) == (1, 65, 1)
 
 
 @pytest.mark.parametrize("n", [-1, 0, 1])
@@ -72,7 +72,9 @@ def test_genbuf_needs_one_sender(n: int) -> None:
 
 
 GENERATORS: dict[str, Callable[[int], str]] = {"amba": amba_spec, "genbuf": genbuf_spec}
-EVERY_SIZE = [("amba", n) for n in AMBA_SIZES] + [("genbuf", n) for n in GENBUF_SIZES]
+# GenBuf's sizes past 16 are checked in steps: each text takes seconds to check at 64.
+EVERY_SIZE = ([("amba", n) for n in AMBA_SIZES]
+              + [("genbuf", n) for n in GENBUF_SIZES if n <= 16 or n % 16 == 0 or n == 24])
 
 
 def _stated(family: str, n: int) -> tuple[int, int, list[int], dict[str, list[str]]]:
