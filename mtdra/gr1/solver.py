@@ -172,7 +172,8 @@ def solve(
     With ``early_stop`` the solver returns as soon as the initial condition fails for the
     current z, checked each time a goal shrinks it (z only shrinks, so it would fail for W
     too); such a Solution is not ``complete``.
-    ``warm_start`` reuses the x fixpoints of the previous z iteration (see ``_x_fixpoint``).
+    ``warm_start`` reuses the x fixpoints of each goal's previous computation (see
+    ``_x_fixpoint``).
     ``progress``, if given, is called with a one-line report at each y iteration and after
     each z iteration (the caller throttles it).
     Raises ``SpecError`` (Moore with ρs reading x').
@@ -212,24 +213,30 @@ def solve_game(
     init = options.init
     began = time.perf_counter()
     solver = _Fixpoint(game, Cpre(game, options.semantics), options.warm_start, progress)
-    if early_stop:
-        solver.lost = lambda z: not initial_condition_holds(game, init, z)
     stopped_early = False
     z = game.domain if start is None else start & game.domain
-    while True:
-        new_z = solver.z_step(z)
-        if solver.stopped:
-            z, stopped_early = new_z, True
-            break
-        if progress is not None:
-            progress(f"z iteration {solver.z_iterations}: {node_count(new_z)} nodes, "
+    goals = len(game.sys_goals)
+    # The goals are taken in turn, each inside the z the goals before it left (see
+    # _Fixpoint), until every goal in a row has left z as it was.
+    unchanged, j = 0, 0
+    while unchanged < goals:
+        if j == 0:
+            solver.z_iterations += 1
+        y = solver.goal_step(j, z)
+        if y != z:  # y lies inside z: this goal shrank it
+            z, unchanged = y, 0
+            if early_stop and not initial_condition_holds(game, init, z):
+                stopped_early = True
+                break
+            if solver.repeats(z):
+                break
+        else:
+            unchanged += 1
+        if progress is not None and j == goals - 1:
+            progress(f"z iteration {solver.z_iterations}: {node_count(z)} nodes, "
                      f"y {solver.y_iterations}, x {solver.x_iterations}, "
                      f"{time.perf_counter() - began:.1f}s")
-        if new_z == z:
-            break
-        z = new_z
-        if solver.repeats(z):
-            break
+        j = (j + 1) % goals
     realizable = not stopped_early and initial_condition_holds(game, init, z)
     finished = time.perf_counter()
     nodes = game.node_counts()
@@ -247,7 +254,21 @@ def solve_game(
 
 
 class _Fixpoint:
-    """The nested fixpoint; ``z_step`` computes one iteration of the outer νz."""
+    """The nested fixpoint, one goal at a time: ``goal_step(j, z)`` computes the μy of goal j
+    inside z, keeps its rings and x fixpoints, and returns it.
+
+    The outer νz is iterated chaotically (Gauss-Seidel rather than Jacobi): the caller takes
+    the goals in turn, each inside the z the goals before it left, ``z := z ∧ f_j(z)``, and
+    stops once every goal in a row has left z as it was. The greatest fixpoint is the same.
+    Every ``f_j(z) = μy. ∨_i νx. …`` is monotone in z, so a step from a z that contains the
+    winning region W keeps it (``W ⊆ f_j(W) ⊆ f_j(z)``); at the stop ``z ⊆ f_j(z)`` for every
+    j, so z lies inside W. Compared with passes that each start from the z of the pass
+    before, this takes fewer rounds, on smaller sets, and the round that confirms the
+    fixpoint stops at the goal that last shrank z: the goals after it were already computed
+    inside the final z. At the stop each goal's last computation was inside the final z, so
+    its rings are those of W, as strategy extraction needs. The z each goal sees only
+    shrinks from one computation to its next, which keeps the warm start sound.
+    """
 
     def __init__(self, game: SymbolicGame, cpre: Cpre, warm_start: bool,
                  progress: Callable[[str], None] | None = None) -> None:
@@ -256,102 +277,78 @@ class _Fixpoint:
         self.warm_start = warm_start
         self.progress = progress
         self.z_iterations = self.y_iterations = self.x_iterations = 0
-        self.y: tuple[tuple[Node, ...], ...] = ()
-        self.x: tuple[tuple[tuple[Node, ...], ...], ...] = ()
-        # x fixpoints of the previous z iteration, per (j, i), one per y iterate (incl. last).
+        goals = len(game.sys_goals)
+        # Per goal, from its last computation: the rings, their x fixpoints, and the y.
+        self._rings: list[tuple[Node, ...]] = [()] * goals
+        self._ring_x: list[tuple[tuple[Node, ...], ...]] = [()] * goals
+        self._last_y: list[Node | None] = [None] * goals
+        # The x fixpoints of the last computation of goal j, per (j, i), one per y iterate
+        # (the confirming one included): the warm start of the next.
         self._previous: dict[tuple[int, int], list[Node]] = {}
-        # The last y of each goal in the previous z iteration.
-        self._last_y: list[Node] = []
-        # Whether a z already fails the initial condition (then, since z only shrinks, so
-        # does the winning region); z_step stops its pass at the first goal that makes z
-        # fail it, and sets ``stopped``.
-        self.lost: Callable[[Node], bool] | None = None
-        self.stopped = False
 
-    def z_step(self, z: Node) -> Node:
-        """One pass of the outer νz over every goal, starting from ``z``; returns the new z.
+    @property
+    def y(self) -> tuple[tuple[Node, ...], ...]:
+        return tuple(self._rings)
 
-        The passes iterate chaotically (Gauss-Seidel rather than Jacobi): each goal's μy is
-        computed inside the z that the goals before it in the same pass have left, not the z
-        the pass started from. The greatest fixpoint is the same. Every ``f_j(z) =
-        μy. ∨_i νx. …`` is monotone in z, and a step ``z ∧ f_j(z)`` from a z that contains
-        the greatest fixpoint W keeps it (``W ⊆ f_j(W) ⊆ f_j(z)``); a pass that changes
-        nothing leaves a z with ``z ⊆ f_j(z)`` for every j, which lies inside W. So the loop
-        ends at W, in fewer passes, each on smaller sets. In that last pass z does not change,
-        so every goal's rings are those of W, as strategy extraction needs. The z each goal
-        sees only shrinks from one pass to the next, which keeps the warm start sound.
-        """
+    @property
+    def x(self) -> tuple[tuple[tuple[Node, ...], ...], ...]:
+        return tuple(self._ring_x)
+
+    def goal_step(self, j: int, z: Node) -> Node:
+        """The μy of goal j inside ``z``: the states of z from which the system can force a
+        visit to J_s^j that lands in z, or an assumption violated forever."""
         game, m = self.game, self.game.manager
-        self.z_iterations += 1
-        new_z = z
-        z_next = game.table.prime(z)
-        all_y: list[tuple[Node, ...]] = []
-        all_x: list[tuple[tuple[Node, ...], ...]] = []
-        current: dict[tuple[int, int], list[Node]] = {}
-        self._last_y = []
-        primed = z  # the set z_next is the next-step copy of
-        for j, sys_goal in enumerate(game.sys_goals):
-            inside = new_z  # this goal's z: what the goals before it left
-            if inside != primed:
-                primed, z_next = inside, game.table.prime(inside)
-            toward_goal = sys_goal & z_next
-            y = m.false
-            rings: list[Node] = []
-            ring_x: list[tuple[Node, ...]] = []
-            # The target toward_goal ∨ y' is kept as its inner half (Cpre.inner), which grows
-            # by each new ring alone.
-            reach = self.cpre.inner(toward_goal)
-            while True:
-                self.y_iterations += 1
-                if self.progress is not None:
-                    self.progress(f"z iteration {self.z_iterations}, goal {j + 1} of "
-                                  f"{len(game.sys_goals)}: y {self.y_iterations}, "
-                                  f"x {self.x_iterations}")
-                new_y = m.false
-                xs: list[Node] = []
-                for i, env_goal in enumerate(game.env_goals):
-                    r = len(rings)
-                    x = self._x_fixpoint(inside, reach, env_goal,
-                                         self._previous.get((j, i)), r)
-                    current.setdefault((j, i), []).append(x)
-                    xs.append(x)
-                    new_y |= x
-                if new_y == y:
-                    break
-                rings.append(new_y)
-                ring_x.append(tuple(xs))
-                if new_y == inside:
-                    # Every x fixpoint lies inside this goal's z, so y cannot grow past it:
-                    # this is the least fixpoint, without the round that would confirm it.
-                    y = new_y
-                    break
-                reach |= self.cpre.inner(game.table.prime(new_y & ~y))
+        toward_goal = game.sys_goals[j] & game.table.prime(z)
+        y = m.false
+        rings: list[Node] = []
+        ring_x: list[tuple[Node, ...]] = []
+        current: dict[int, list[Node]] = {}
+        # The target toward_goal ∨ y' is kept as its inner half (Cpre.inner), which grows by
+        # each new ring alone.
+        reach = self.cpre.inner(toward_goal)
+        while True:
+            self.y_iterations += 1
+            if self.progress is not None:
+                self.progress(f"z iteration {self.z_iterations}, goal {j + 1} of "
+                              f"{len(game.sys_goals)}: y {self.y_iterations}, "
+                              f"x {self.x_iterations}")
+            new_y = m.false
+            xs: list[Node] = []
+            for i, env_goal in enumerate(game.env_goals):
+                x = self._x_fixpoint(z, reach, env_goal, self._previous.get((j, i)), len(rings))
+                current.setdefault(i, []).append(x)
+                xs.append(x)
+                new_y |= x
+            if new_y == y:
+                break
+            rings.append(new_y)
+            ring_x.append(tuple(xs))
+            if new_y == z:
+                # Every x fixpoint lies inside z, so y cannot grow past it: this is the least
+                # fixpoint, without the round that would confirm it.
                 y = new_y
-            shrunk = new_z & y
-            if self.lost is not None and shrunk != new_z and self.lost(shrunk):
-                self.stopped = True
-                return shrunk
-            new_z = shrunk
-            self._last_y.append(y)
-            all_y.append(tuple(rings))
-            all_x.append(tuple(ring_x))
-        self._previous = current
-        self.y, self.x = tuple(all_y), tuple(all_x)
-        return new_z
+                break
+            reach |= self.cpre.inner(game.table.prime(new_y & ~y))
+            y = new_y
+        for i, found in current.items():
+            self._previous[(j, i)] = found
+        self._rings[j], self._ring_x[j], self._last_y[j] = tuple(rings), tuple(ring_x), y
+        return y
 
     def repeats(self, new_z: Node) -> bool:
-        """Whether ``z_step(new_z)``, right after ``new_z = z_step(z)``, would return ``new_z``
-        with the same rings and x fixpoints, so that it need not be computed.
+        """Whether computing every goal again inside ``new_z``, which a goal step has just
+        returned, would give each the y ``new_z`` with the same rings and x fixpoints, so
+        that the fixpoint is reached and they need not be computed.
 
-        A sufficient condition, which costs about one step of the fixpoint: (1) every goal's y
+        A sufficient condition, which costs about one goal step: (1) every goal's last y
         equals ``new_z``, so every ring and every x fixpoint lies inside it; (2) no legal move
         (ρe ∧ ρs) from a state of ``new_z`` that meets a goal ``J_s^j`` leaves ``new_z``. The
         step reads z only in ``J_s^j ∧ z'`` and in ``z ∧ ...``. Both cpre's read their target
         only on legal moves; by (1) and (2) the targets with z and with ``new_z`` agree on every
         legal move from ``new_z``, so by induction over the rings each iterate, intersected
         with ``new_z``, is the same set, and each x fixpoint found inside ``new_z`` is the
-        greatest for both. On the grids and the paper's example this saves the second of two
-        z iterations, half of the solve."""
+        greatest for both. On the grids and the paper's example this saves the round that
+        would confirm the fixpoint, half of the solve."""
         game, m = self.game, self.game.manager
         if not all(y == new_z for y in self._last_y):
             return False
@@ -375,10 +372,10 @@ class _Fixpoint:
         Intersecting with z does not change W (every state of an x fixpoint at the final z is
         winning), and keeps the iterates decreasing. Warm start (Firman, Maoz, Ringert 2020):
         the iteration may start from any ``start`` that contains the greatest fixpoint. Here z
-        only shrinks between outer iterations, hence (by monotonicity, induction on r) the
-        r-th y iterate and the target only shrink, so the r-th x fixpoint of the previous z
-        iteration (or its last one, for r beyond it) contains the new one; we start from its
-        intersection with z.
+        only shrinks between two computations of one goal, hence (by monotonicity, induction
+        on r) the r-th y iterate and the target only shrink, so the r-th x fixpoint of the
+        goal's previous computation (or its last one, for r beyond it) contains the new one;
+        we start from its intersection with z.
         """
         m = self.game.manager
         start = z
