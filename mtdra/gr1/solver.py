@@ -249,8 +249,9 @@ def solve_game(
         nodes=nodes,
         seconds={"solve": finished - began},
     )
-    y, x = ((), ()) if stopped_early else (solver.y, solver.x)
-    return Solution(game, options.semantics, init, realizable, not stopped_early, z, y, x, stats)
+    rings, ring_x = ((), ()) if stopped_early else (solver.y, solver.x)
+    return Solution(game, options.semantics, init, realizable, not stopped_early, z, rings,
+                    ring_x, stats)
 
 
 class _Fixpoint:
