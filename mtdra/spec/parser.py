@@ -312,16 +312,6 @@ def too_deep(expr: ast.Expr) -> ast.Expr | None:
     return None
 
 
-def _formulas_of(statement: ast.Statement) -> list[ast.Expr]:
-    match statement:
-        case ast.Define(body=body):
-            return [body]
-        case ast.Part(formula=formula):
-            return [formula]
-        case _:
-            return []
-
-
 def parse_text(text: str, filename: str | None = None) -> ast.Spec:
     """Parse specification text into a surface AST; raise ``SpecError`` on a syntax error."""
     try:
