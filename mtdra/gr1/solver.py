@@ -13,8 +13,9 @@ the controllable predecessor of the chosen semantics (``docs/semantics.md``):
 * Moore: ``cpre(T) = ∃y'. ∀x'. (ρe → (ρs ∧ T))``; ρs may then not read any x'.
 
 Both make a state without a legal x' winning for the system, and a state where some legal x'
-has no legal y' losing. As in the paper, the rings of the final z iteration are kept for
-strategy extraction: ``y[j][r]`` is the r-th iterate of the μy fixpoint for goal j (states that
+has no legal y' losing. As in the paper, the rings computed inside the final z are kept for
+strategy extraction (the goals are taken one at a time, see ``_Fixpoint``): ``y[j][r]`` is
+the r-th iterate of the μy fixpoint for goal j (states that
 reach J_s^j within r+1 "phases"), and ``x[j][r][i]`` the νx fixpoint for assumption i computed
 while building ``y[j][r]``; ``y[j][r] = ∨_i x[j][r][i]``.
 """
