@@ -43,10 +43,13 @@ def test_a_signal_ends_the_pool_at_once_and_keeps_the_rows_that_arrived(
         tmp_path: Path, signum: int) -> None:
     path = write(tmp_path, SLOW_AND_FAST)
     out = tmp_path / "out"
+    # A shell starts background jobs with SIGINT ignored, and Python then leaves it ignored:
+    # the child gets the default disposition back, as a program run from a terminal has it.
     process = subprocess.Popen(
         [sys.executable, "-m", "mtdra", "sweep", str(path), "-o", str(out), "--workers", "2",
          "--no-figures", "--no-progress"],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, env={**os.environ, "PYTHONPATH": ""})
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, env={**os.environ, "PYTHONPATH": ""},
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         _wait_for_rows(out / RESULTS, 1, process)
         sent = time.monotonic()
