@@ -245,6 +245,29 @@ def with_children(e: Expr, kids: Sequence[Expr]) -> Expr:
             assert_never(e)
 
 
+def balanced(op: BinOp, terms: Sequence[Expr], span: Span | None = None) -> Expr:
+    """``terms`` (at least one) joined with ``op`` as a balanced tree, split at the middle
+    (``start + (stop - start) // 2``), so that thousands of terms give a formula of
+    logarithmic depth. Every node gets ``span``; without one, each node's span runs from its
+    first operand's start to its last operand's end."""
+    return _balanced_range(op, terms, 0, len(terms), span)
+
+
+def _balanced_range(op: BinOp, terms: Sequence[Expr], start: int, stop: int,
+                    span: Span | None) -> Expr:
+    if stop - start == 1:
+        return terms[start]
+    middle = start + (stop - start) // 2
+    left = _balanced_range(op, terms, start, middle, span)
+    right = _balanced_range(op, terms, middle, stop, span)
+    own = span
+    if own is None:
+        first, last = left.span, right.span
+        if first is not None and last is not None:
+            own = Span(first.line, first.col, last.end_line, last.end_col)
+    return Binary(op, left, right, own)
+
+
 def names_in(expr: Expr) -> tuple[str, ...]:
     """The distinct names read anywhere in ``expr``, in order of first appearance."""
     names: dict[str, None] = {}

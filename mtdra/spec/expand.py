@@ -360,7 +360,7 @@ class Expander:
             # Tried binding by binding.
             terms = [self.body(q.body, b) for b in self.bindings(q.binders, env)
                      if q.guard is None or self.const_bool(q.guard, b)]
-            result = _balanced(op, terms, q.span) if terms else None
+            result = ast.balanced(op, terms, q.span) if terms else None
         return ast.BoolConst(is_forall, q.span) if result is None else result
 
     def solved_quantifier(self, q: ast.Quantifier, op: ast.BinOp,
@@ -382,7 +382,7 @@ class Expander:
             return False
         if solved is not None and not solved.excluded:
             terms = [self.body(q.body, grid.binding(env, p)) for p in solved.positions]
-            return _balanced(op, terms, q.span) if terms else None
+            return ast.balanced(op, terms, q.span) if terms else None
         # Every binding, or all but a few: a tree over all positions with holes, whose full
         # segments are shared between the expansions of this quantifier.
         holes = () if solved is None else solved.positions
@@ -429,7 +429,7 @@ class Expander:
         return ast.Binary(s.op, left, right, s.q.span)
 
     def full_segment(self, s: Segments, start: int, stop: int) -> ast.Expr:
-        """Like ``segment`` without holes: the same tree as ``_balanced`` of those terms, made
+        """Like ``segment`` without holes: the same tree as ``ast.balanced`` of those terms, made
         once for each value of the outer names the body reads. In the paper's singularity rule
         the exclusion of (i, j) leaves all but one segment of each level the same for every
         (i, j), so the rule has n log n nodes for n cells, not n squared."""
@@ -507,31 +507,16 @@ class Expander:
         return SpecError(message, span)
 
 
-def _balanced(op: ast.BinOp, terms: list[ast.Expr], span: Span | None) -> ast.Expr:
-    """Join ``terms`` with ``op`` as a balanced tree, so that a quantifier over thousands of
-    cells gives a formula of logarithmic depth (later stages recurse over formulas)."""
-    return _balanced_range(op, terms, 0, len(terms), span)
-
-
-def _balanced_range(op: ast.BinOp, terms: list[ast.Expr], start: int, stop: int,
-                    span: Span | None) -> ast.Expr:
-    if stop - start == 1:
-        return terms[start]
-    middle = _middle(start, stop)
-    return ast.Binary(op, _balanced_range(op, terms, start, middle, span),
-                      _balanced_range(op, terms, middle, stop, span), span)
-
-
 def _middle(start: int, stop: int) -> int:
     """Where a balanced tree over positions ``start .. stop - 1`` splits: every tree of terms
-    (``_balanced``, ``Expander.segment``, ``Expander.full_segment``) splits here, so a
+    (``ast.balanced``, ``Expander.segment``, ``Expander.full_segment``) splits here, so a
     quantifier without holes has the same shape however it was made."""
     return start + (stop - start) // 2
 
 
 def balanced_and(terms: list[ast.Expr], span: Span | None) -> ast.Expr:
     """The conjunction of ``terms`` (at least one) as a balanced tree."""
-    return _balanced(ast.BinOp.AND, terms, span)
+    return ast.balanced(ast.BinOp.AND, terms, span)
 
 
 def _binding_text(env: Mapping[str, int]) -> str:

@@ -264,7 +264,7 @@ def shallow(expr: ast.Expr) -> ast.Expr:
             continue
         built = [done[id(child)] for child in operands]
         if op is not None:
-            done[id(node)] = _balanced(op, built, 0, len(built))
+            done[id(node)] = ast.balanced(op, built)
         else:
             done[id(node)] = ast.with_children(node, built) if operands else node
     return done[id(expr)]
@@ -284,17 +284,6 @@ def _chain(node: ast.Expr, op: ast.BinOp) -> list[ast.Expr]:
         else:
             operands.append(item)
     return operands
-
-
-def _balanced(op: ast.BinOp, terms: list[ast.Expr], start: int, stop: int) -> ast.Expr:
-    if stop - start == 1:
-        return terms[start]
-    middle = start + (stop - start) // 2
-    left, right = _balanced(op, terms, start, middle), _balanced(op, terms, middle, stop)
-    first, last = getattr(left, "span", None), getattr(right, "span", None)
-    span = (Span(first.line, first.col, last.end_line, last.end_col)
-            if first is not None and last is not None else None)
-    return ast.Binary(op, left, right, span)
 
 
 DEPTH_HINT = "split it into several parts: each assume and guarantee is a conjunct of its own"
