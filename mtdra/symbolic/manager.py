@@ -9,7 +9,6 @@ Managers and nodes are typed by the protocols of ``mtdra.bdd``, which both backe
 
 from __future__ import annotations
 
-import sys
 from collections.abc import Sequence
 from enum import StrEnum
 
@@ -42,7 +41,6 @@ def make_manager(backend: str = "cudd", *, reorder: bool = False) -> Manager:
     order holds and runs are reproducible). Raises ``InputError`` for an unknown backend name.
     """
     if backend == "cudd":
-        load_dd()
         import dd.cudd
 
         manager = dd.cudd.BDD(initial_cache_size=CUDD_INITIAL_CACHE)
@@ -50,7 +48,6 @@ def make_manager(backend: str = "cudd", *, reorder: bool = False) -> Manager:
         if limit is not None:  # --memory-limit: CUDD's allocations fail beyond it
             manager.configure(max_memory=limit)
     elif backend == "autoref":
-        load_dd()
         import dd.autoref
 
         manager = dd.autoref.BDD()
@@ -61,23 +58,6 @@ def make_manager(backend: str = "cudd", *, reorder: bool = False) -> Manager:
     manager.configure(reordering=reorder)
     chosen: Manager = manager
     return chosen
-
-
-def load_dd() -> None:
-    """Import dd (both backends), without networkx; :func:`make_manager` does it when it makes
-    the first manager. dd imports networkx, when it is installed, only for its own graph
-    conversions, which mtdra does not use, and that import is a large part of a small solve's
-    start-up (``docs/performance.md``). A module set to None in ``sys.modules`` makes its import
-    fail, so dd goes on without it; networkx is importable again afterwards (the strategy plots
-    use it). ``mtdra synth`` calls this while it starts up (see ``mtdra.process``): importing
-    dd makes tens of thousands of objects, which Python's collector would otherwise walk."""
-    if "dd" in sys.modules or "networkx" in sys.modules:
-        return
-    sys.modules["networkx"] = None  # type: ignore[assignment]
-    try:
-        import dd  # noqa: F401  (dd.cudd, or dd.autoref where CUDD is not built)
-    finally:
-        del sys.modules["networkx"]
 
 
 def keep_pairs(manager: Manager, firsts: Sequence[str]) -> None:

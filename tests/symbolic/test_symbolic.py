@@ -280,17 +280,6 @@ def test_index_order_puts_equal_indices_side_by_side(backend: str) -> None:
         variable_order(variables, "random")
 
 
-def test_dd_is_imported_without_networkx_and_networkx_still_imports() -> None:
-    import subprocess
-    import sys
-
-    code = ("import sys; from mtdra.symbolic import make_manager; m = make_manager('cudd'); "
-            "assert 'networkx' not in sys.modules; m.declare('x'); assert m.var('x') != m.true; "
-            "import networkx; print(networkx.__name__)")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "networkx"
-
-
 def test_a_cudd_manager_starts_with_a_small_computed_table_that_grows(tmp_path: Path) -> None:
     import warnings
 
