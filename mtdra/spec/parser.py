@@ -229,7 +229,8 @@ def _check_depth(spec: ast.Spec, text: str, filename: str | None) -> ast.Spec:
         if isinstance(statement, ast.Define | ast.Part):
             expr = statement.body if isinstance(statement, ast.Define) else statement.formula
             flat = shallow(expr)
-            deep = too_deep(flat)
+            # shallow returns the formula itself only when it is within the limit.
+            deep = None if flat is expr else too_deep(flat)
             if deep is not None:
                 raise SpecError(f"this formula nests more than {MAX_DEPTH} operators deep",
                                 getattr(deep, "span", None), filename=filename, source=text,
