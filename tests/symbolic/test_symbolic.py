@@ -280,6 +280,22 @@ def test_index_order_puts_equal_indices_side_by_side(backend: str) -> None:
         variable_order(variables, "random")
 
 
+def test_making_a_manager_leaves_dd_whole_for_a_program_that_uses_it_too() -> None:
+    """mtdra imports dd as it is: in a fresh interpreter whose first BDD manager is mtdra's,
+    dd's own networkx conversion still works afterwards."""
+    import subprocess
+    import sys
+
+    code = ("from mtdra.symbolic import make_manager; make_manager('cudd')\n"
+            "import dd.bdd\n"
+            "b = dd.bdd.BDD(); b.declare('x'); u = b.add_expr('x')\n"
+            "print(dd.bdd.to_nx(b, [u]).number_of_nodes())\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=False)
+    assert out.returncode == 0, out.stderr
+    assert int(out.stdout) >= 2
+
+
 def test_a_cudd_manager_starts_with_a_small_computed_table_that_grows(tmp_path: Path) -> None:
     import warnings
 
