@@ -92,9 +92,11 @@ def _check_json_nesting(text: str, filename: str) -> None:
 
 def parse_yaml(text: str, filename: str) -> Any:
     """The data of a YAML text (safe loader); an :class:`InputError` located in ``filename``
-    otherwise."""
+    otherwise, also for a mapping that gives a key twice (the loader would keep the last one
+    without a word), named by its key path."""
     try:
         _check_yaml_events(text, filename)
+        _no_duplicate_keys(yaml.compose(text, Loader=yaml.SafeLoader), text, filename)
         return yaml.safe_load(text)
     except yaml.YAMLError as error:
         span = _mark_span(getattr(error, "problem_mark", None))
@@ -121,6 +123,43 @@ def _check_yaml_events(text: str, filename: str) -> None:
               and event.value.lstrip("+-").replace("_", "").isdigit()):
             raise InputError(f"an integer of {len(event.value)} digits (at most {limit})",
                              _mark_span(event.start_mark), filename=filename, source=text)
+
+
+def _no_duplicate_keys(root: Any, text: str, filename: str) -> None:
+    """Refuse a mapping that gives one key twice; the error is at the second one and names its
+    key path (``grid.rows``, ``defenders[1].start``), the first such key in the text if there
+    are several. Keys are compared as written with their type (``1`` and ``'1'`` are
+    different keys to the loader); the merge key ``<<`` counts too, as the loader keeps only
+    the last of two (``<<: [*a, *b]`` merges both). Walked with an explicit stack; an alias is
+    not walked again."""
+    pending: list[tuple[Any, str]] = [] if root is None else [(root, "")]
+    seen_nodes: set[int] = set()
+    first: tuple[Any, str] | None = None  # the repeated key earliest in the text, its path
+    while pending:
+        node, where = pending.pop()
+        if id(node) in seen_nodes:
+            continue
+        seen_nodes.add(id(node))
+        if isinstance(node, yaml.MappingNode):
+            keys: set[tuple[str, str]] = set()
+            children = []
+            for key, value in node.value:
+                name = str(key.value)
+                inner = f"{where}.{name}" if where else name
+                if isinstance(key, yaml.ScalarNode):
+                    if (key.tag, name) in keys and (
+                            first is None or key.start_mark.index < first[0].start_mark.index):
+                        first = (key, inner)
+                    keys.add((key.tag, name))
+                children.append((value, inner))
+            pending.extend(reversed(children))
+        elif isinstance(node, yaml.SequenceNode):
+            pending.extend((item, f"{where}[{number}]")
+                           for number, item in reversed(list(enumerate(node.value))))
+    if first is not None:
+        key, path = first
+        raise InputError(f"{path}: given twice", _mark_span(key.start_mark), filename=filename,
+                         source=text)
 
 
 def _digits_message(error: ValueError) -> str:

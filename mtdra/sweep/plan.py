@@ -105,26 +105,7 @@ def load_sweep(path: str) -> Sweep:
             text = stream.read()
     except (OSError, UnicodeDecodeError) as error:
         raise InputError(f"cannot read {path}: {error}") from None
-    data = parse_yaml(text, path)
-    _no_duplicate_keys(yaml.compose(text, Loader=yaml.SafeLoader), path, "")
-    return parse_sweep(data, path)
-
-
-def _no_duplicate_keys(node: Any, filename: str, where: str) -> None:
-    """Refuse a mapping of the sweep file that gives a key twice (YAML would keep the last,
-    and an axis would be lost without a word)."""
-    if isinstance(node, yaml.MappingNode):
-        seen: set[str] = set()
-        for key, value in node.value:
-            name = str(key.value)
-            inner = f"{where}.{name}" if where else name
-            if name in seen:
-                raise _fail(filename, inner, "given twice")
-            seen.add(name)
-            _no_duplicate_keys(value, filename, inner)
-    elif isinstance(node, yaml.SequenceNode):
-        for number, item in enumerate(node.value):
-            _no_duplicate_keys(item, filename, f"{where}[{number}]")
+    return parse_sweep(parse_yaml(text, path), path)
 
 
 def parse_sweep(data: Any, filename: str) -> Sweep:

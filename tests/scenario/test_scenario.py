@@ -54,6 +54,11 @@ defenders: [{start: P33}]
     (VALID + "vmax: -1\n", "vmax: must be positive"),
     (VALID + "rules: {speed: 2}\n", "rules.speed: unknown key"),
     ("[1, 2\n", "s.yaml:2:1: error: not valid YAML"),
+    # A key given twice: the loader would keep the last one without a word.
+    (VALID.replace("cols: 4}", "cols: 4, rows: 5}"), "s.yaml:1:26: error: grid.rows: given twice"),
+    (VALID + "targets: [P11]\n", "s.yaml:5:1: error: targets: given twice"),
+    (VALID.replace("[{start: P33}]", "[{start: P33}, {start: P13, start: P14}]"),
+     "s.yaml:4:40: error: defenders[1].start: given twice"),
 ])
 def test_bad_scenarios_name_the_key(text: str, fragment: str) -> None:
     with pytest.raises(InputError) as caught:
@@ -156,3 +161,20 @@ def test_encodings_agree_with_optimal_rules(rules: dict[str, object],
     verdicts = {enc: solve(parse_spec(text), SolverOptions(semantics=semantics)).realizable
                 for enc, text in texts.items()}
     assert verdicts["int"] == verdicts["onehot"]
+
+
+def test_keys_read_twice_only_when_written_twice() -> None:
+    """What the check of repeated keys lets through: one merge key with two mappings, an
+    aliased mapping used in two places, and keys that differ in type (``1`` and ``'1'``); and
+    what it refuses: a merge key given twice, of which the loader would keep the last."""
+    from mtdra.readers import parse_yaml
+
+    text = ("base: &b {x: 1}\nmore: &m {y: 2}\nboth: {<<: [*b, *m], z: 3}\nagain: *b\n"
+            "types: {1: a, '1': b}\n")
+    assert parse_yaml(text, "k.yaml") == {
+        "base": {"x": 1}, "more": {"y": 2}, "both": {"x": 1, "y": 2, "z": 3},
+        "again": {"x": 1}, "types": {1: "a", "1": "b"}}
+    with pytest.raises(InputError, match=r"^k\.yaml:1:16: error: a\[1\]\.b: given twice"):
+        parse_yaml("a: [{}, {b: 1, b: 2}]\n", "k.yaml")
+    with pytest.raises(InputError, match=r"^k\.yaml:3:16: error: both\.<<: given twice"):
+        parse_yaml(text.replace("<<: [*b, *m]", "<<: *b, <<: *m"), "k.yaml")

@@ -81,9 +81,6 @@ def test_zipped_free_cells_go_with_an_axis_of_as_many_values(tmp_path: Path) -> 
     ("axes:\n  grid.rows: [3, 4]\nset: {grid.rows: 5}\n", "set.grid.rows: overlaps axes.grid.rows"),
     ("axes:\n  defenders[0]: [{start: P11}]\nset:\n  defenders[0].start: P12\n",
      "set.defenders[0].start: overlaps axes.defenders[0]"),
-    ("axes:\n  grid.rows: [3, 4]\n  grid.rows: [5]\n", "axes.grid.rows: given twice"),
-    ("axes:\n  grid.rows: [3]\nset: {rules.capture: swap, rules.capture: same_cell}\n",
-     "set.rules.capture: given twice"),
 ])
 def test_a_key_path_given_twice_exits_2_naming_both(
         tmp_path: Path, capsys: pytest.CaptureFixture[str], body: str, named: str) -> None:
@@ -91,6 +88,21 @@ def test_a_key_path_given_twice_exits_2_naming_both(
     out = tmp_path / "out"
     assert main(["sweep", str(path), "-o", str(out), "--serial"]) == 2
     assert f"{path}: error: {named}" in capsys.readouterr().err
+    assert not out.exists()
+
+
+@pytest.mark.parametrize(("body", "where", "named"), [
+    ("axes:\n  grid.rows: [3, 4]\n  grid.rows: [5]\n", "4:3", "axes.grid.rows: given twice"),
+    ("axes:\n  grid.rows: [3]\nset: {rules.capture: swap, rules.capture: same_cell}\n",
+     "4:28", "set.rules.capture: given twice"),
+])
+def test_a_key_given_twice_exits_2_at_the_second(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], body: str, where: str,
+        named: str) -> None:
+    path = write(tmp_path, "base: small.yaml\n" + body)
+    out = tmp_path / "out"
+    assert main(["sweep", str(path), "-o", str(out), "--serial"]) == 2
+    assert f"{path}:{where}: error: {named}" in capsys.readouterr().err
     assert not out.exists()
 
 
