@@ -245,11 +245,18 @@ def with_children(e: Expr, kids: Sequence[Expr]) -> Expr:
             assert_never(e)
 
 
+def middle(start: int, stop: int) -> int:
+    """Where a balanced tree over positions ``start .. stop - 1`` splits. Every tree of terms
+    (:func:`balanced`, and the expander's trees of a quantifier's segments) splits here, so a
+    formula has the same shape however it was made."""
+    return start + (stop - start) // 2
+
+
 def balanced(op: BinOp, terms: Sequence[Expr], span: Span | None = None) -> Expr:
-    """``terms`` (at least one) joined with ``op`` as a balanced tree, split at the middle
-    (``start + (stop - start) // 2``), so that thousands of terms give a formula of
-    logarithmic depth. Every node gets ``span``; without one, each node's span runs from its
-    first operand's start to its last operand's end."""
+    """``terms`` (at least one) joined with ``op`` as a balanced tree, split at
+    :func:`middle`, so that thousands of terms give a formula of logarithmic depth. Every node
+    gets ``span``; without one, each node's span runs from its first operand's start to its
+    last operand's end."""
     return _balanced_range(op, terms, 0, len(terms), span)
 
 
@@ -257,9 +264,9 @@ def _balanced_range(op: BinOp, terms: Sequence[Expr], start: int, stop: int,
                     span: Span | None) -> Expr:
     if stop - start == 1:
         return terms[start]
-    middle = start + (stop - start) // 2
-    left = _balanced_range(op, terms, start, middle, span)
-    right = _balanced_range(op, terms, middle, stop, span)
+    split = middle(start, stop)
+    left = _balanced_range(op, terms, start, split, span)
+    right = _balanced_range(op, terms, split, stop, span)
     own = span
     if own is None:
         first, last = left.span, right.span

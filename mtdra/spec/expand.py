@@ -422,7 +422,7 @@ class Expander:
             return self.full_segment(s, start, stop)
         if stop - start == 1:
             return None
-        middle = _middle(start, stop)
+        middle = ast.middle(start, stop)
         left, right = self.segment(s, start, middle), self.segment(s, middle, stop)
         if left is None or right is None:
             return left if right is None else right
@@ -440,7 +440,7 @@ class Expander:
         if stop - start == 1:
             result = self.body(s.q.body, s.grid.binding(s.env, start))
         else:
-            middle = _middle(start, stop)
+            middle = ast.middle(start, stop)
             result = ast.Binary(s.op, self.full_segment(s, start, middle),
                                 self.full_segment(s, middle, stop), s.q.span)
         # The quantifier is kept in the value so that its id stays valid.
@@ -505,13 +505,6 @@ class Expander:
         if close:
             message += f" (did you mean '{close[0]}'?)"
         return SpecError(message, span)
-
-
-def _middle(start: int, stop: int) -> int:
-    """Where a balanced tree over positions ``start .. stop - 1`` splits: every tree of terms
-    (``ast.balanced``, ``Expander.segment``, ``Expander.full_segment``) splits here, so a
-    quantifier without holes has the same shape however it was made."""
-    return start + (stop - start) // 2
 
 
 def balanced_and(terms: list[ast.Expr], span: Span | None) -> ast.Expr:
